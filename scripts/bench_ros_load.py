@@ -8,7 +8,7 @@ Starts the node in its own process and ROS domain, publishes from this
 process, and reports:
 
 - crashed: whether the node died (target: no);
-- rss_mb: the node's resident memory after its first result and at the end,
+- rss_mb: the node's resident memory (with its inference process) after its first result and at the end,
   and the growth between them (target < 50 MB);
 - results: every prompt answered (ok, superseded by a newer prompt, or
   failed), none left unanswered;
@@ -58,13 +58,28 @@ def pipeline_seconds(timings: dict) -> float:
     return float(timings["total"]) if "total" in timings else float(sum(timings.values()))
 
 
-def rss_mb(pid: int) -> float:
-    """Resident memory of a process in MB (Linux /proc)."""
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) / 1024.0
-    raise RuntimeError(f"no VmRSS for process {pid}")
+def _children(pid: int) -> list[int]:
+    out = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        out += [int(c) for c in (task / "children").read_text().split()]
+    return out
+
+
+def _own_rss_mb(pid: int) -> float:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024.0
+    return 0.0
+
+
+def rss_mb(pid: int) -> dict[str, float]:
+    """Resident memory in MB (Linux /proc) of the node process, of its descendants (the inference
+    process), and both together ("total")."""
+    def tree(p: int) -> float:
+        return _own_rss_mb(p) + sum(tree(c) for c in _children(p))
+    node = _own_rss_mb(pid)
+    children = sum(tree(c) for c in _children(pid))
+    return {"node": node, "children": children, "total": node + children}
 
 
 def percentiles(values: list[float]) -> dict[str, float | None]:
@@ -197,7 +212,7 @@ def main(argv: list[str] | None = None) -> int:
             sent[prompt] = time.monotonic()
             client.prompts.publish(String(data=prompt))
 
-        rss = {"start": None, "end": None}
+        rss: dict = {"start": None, "end": None, "samples": []}  # samples: (s since start, MB total)
         # Clouds keep coming through the sequential phase, as from a camera.
         cloud_thread = every(args.cloud_hz, stop_clouds, send_cloud)
         prompt_thread = every(args.prompt_hz, stop_prompts, send_prompt)
@@ -212,6 +227,8 @@ def main(argv: list[str] | None = None) -> int:
                     break
                 if rss["start"] is None and client.answered(list(sent)):
                     rss["start"] = rss_mb(node.pid)  # after the first result: model and buffers in place
+                if bar.n % 10 == 0:
+                    rss["samples"].append((bar.n, round(rss_mb(node.pid)["total"], 1)))
         stop_prompts.set()
         prompt_thread.join(2.0)
         load_prompts = list(sent)
@@ -248,7 +265,8 @@ def main(argv: list[str] | None = None) -> int:
                         "unanswered": len(load_prompts) - len(outcomes)},
             "all_answered": len(outcomes) == len(load_prompts),
             "crashed": crashed,
-            "rss_mb": {**rss, "growth": None if None in rss.values() else rss["end"] - rss["start"]},
+            "rss_mb": {**rss, "growth": None if rss["start"] is None or rss["end"] is None
+                       else rss["end"]["total"] - rss["start"]["total"]},
             "max_callback_delay_ms": max_delay,
             "callback_delay_ms_per_status": {**percentiles(delays), "n": len(delays)},
             "latency_s": {"load": load_latency, "sequential": latency(client, seq_sent)},

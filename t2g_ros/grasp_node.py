@@ -13,7 +13,8 @@ A prompt runs on the newest cloud if that cloud was received at most
 ``max_cloud_age_s`` before the prompt (receipt times on this node's steady
 clock, so unsynchronised sensor clocks and bag stamps do not matter); else
 it waits up to ``cloud_wait_timeout_s`` for the next cloud, else it fails.
-Inference runs on one worker thread fed by a latest-wins queue of
+Inference runs in a child process (``t2g_core.pipeline.process``), driven by
+one worker thread fed by a latest-wins queue of
 ``queue_size`` requests: when it is full a new prompt pushes out the oldest
 pending one, which gets an ``ok: false`` result. Every request, good or bad,
 gets exactly one result with its ``request_id`` (``<node name>-<n>``) and one
@@ -45,8 +46,8 @@ from msg_adapters.point_cloud2 import xyz_from_cloud
 from t2g_core.errors import InputError
 from t2g_core.geometry.sampling import subsample_points
 from t2g_core.grasp_set import GraspSet
-from t2g_core.pipeline import Text2Grasp
-from t2g_core.pipeline.text2grasp import PipelineConfig
+from t2g_core.pipeline.memory import release_free_memory
+from t2g_core.pipeline.process import InferenceProcessError, ProcessSpec, Text2GraspProcess
 from t2g_ros import params
 from t2g_ros.node_runner import parse_cli, run_nodes
 from t2g_ros.params import ParamSpec
@@ -122,13 +123,13 @@ class GraspNode(Node):
         super().__init__(NODE_NAME, **kwargs)
         params.declare(self, PARAMS)
         p = params.values(self, PARAMS)
-        start = time.perf_counter()
-        self.pipeline = Text2Grasp.from_pretrained(
+        # In a child process: inference in this one would hold the GIL and delay every callback.
+        self.pipeline = Text2GraspProcess(ProcessSpec(
             hand=p["hand"], mano_path=p["mano_path"] or None, device=p["device"],
             checkpoint_dir=p["checkpoint_dir"] or None,
-            config=PipelineConfig(parallel_stages=False),  # keep the executor's share of the GIL
-        )
-        self.get_logger().info(f"model loaded in {time.perf_counter() - start:.1f} s (hand {p['hand']}, {p['device']})")
+        ))
+        self.get_logger().info(f"model loaded in {self.pipeline.load_seconds:.1f} s by inference process "
+                               f"{self.pipeline.pid} (hand {p['hand']}, {p['device']})")
 
         self._count = 0
         self._closing = threading.Event()
@@ -181,6 +182,7 @@ class GraspNode(Node):
         while (req := self.requests.get()) is not None:
             try:
                 self._serve(req)
+                release_free_memory()  # the request's clouds and messages
             except Exception:  # a bug must not stop the worker; the request still gets an answer
                 if self._closing.is_set() or not self.context.ok():
                     return  # publishing failed because the node is shutting down
@@ -211,6 +213,13 @@ class GraspNode(Node):
             )
         except InputError as exc:
             self._fail(req, str(exc), header)
+            return
+        except InferenceProcessError as exc:
+            if self._closing.is_set():
+                return
+            self.get_logger().error(f"{req.request_id}: {exc}")
+            self._fail(req, "the inference process failed on this request; it restarts for the next one "
+                       "(see the node's log)", header)
             return
         self._publish(req, grasps, header, p)
 
@@ -265,10 +274,11 @@ class GraspNode(Node):
         return Header(stamp=self.get_clock().now().to_msg(), frame_id=self.get_parameter("default_frame_id").value)
 
     def destroy_node(self) -> None:
-        """Stop the worker (it finishes the request in hand), then destroy the node."""
+        """Stop the worker and the inference process (a request in hand is dropped), then destroy the node."""
         self._closing.set()
         self.requests.close()
         self.clouds.close()
+        self.pipeline.close()
         if self._worker.is_alive():
             self._worker.join(timeout=30.0)
         super().destroy_node()

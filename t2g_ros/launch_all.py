@@ -1,4 +1,4 @@
-"""``t2g-launch``: the grasp node and the task node in one process, one MultiThreadedExecutor.
+"""``t2g-launch``: the grasp node and the task node in one process, one executor.
 
 For installs without ``ros2 launch`` (pip only). ROS arguments apply to both
 nodes: ``-r __ns:=/robot`` puts both in a namespace; a params file with one

@@ -1,6 +1,10 @@
 """``main`` of every t2g node executable: ``--help``, rclpy set-up, spin, clean shutdown.
 
-Nodes spin in one MultiThreadedExecutor. SIGINT and SIGTERM end the spin
+Nodes spin in one SingleThreadedExecutor: every callback is quick (the
+heavy work runs in worker threads and the inference process), and rclpy's
+MultiThreadedExecutor left the 20 Hz timer of the grasp node up to 2.6 s
+late under 30 Hz clouds while using half a core to hand callbacks to its
+pool (scripts/bench_ros_load.py; 7-13 ms worst with this one). SIGINT and SIGTERM end the spin
 (rclpy's signal handlers shut the context down); every node is then
 destroyed (each stops and joins its worker threads in ``destroy_node``) and
 rclpy shut down, and the exit code is 0. A refused parameter or a model that
@@ -15,7 +19,7 @@ from typing import Callable, Sequence
 
 import rclpy
 from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
@@ -39,7 +43,7 @@ def run_nodes(factories: Sequence[Callable[[], Node]], argv: list[str]) -> int:
     """Create the nodes (in order) after ``rclpy.init(args=argv)`` and spin them until shutdown."""
     rclpy.init(args=argv)
     nodes: list[Node] = []
-    executor = MultiThreadedExecutor()
+    executor = SingleThreadedExecutor()
     code = 0
     try:
         for make in factories:

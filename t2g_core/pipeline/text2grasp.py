@@ -61,8 +61,8 @@ class PipelineConfig:
     # shared 2-core host: a denoiser call 12 ms with 1 thread, 300-600 ms with 2).
     num_threads: int | None = 1
     # Segment and field on a second thread while the diffusion samples (0.3 s of 1.25 s here).
-    # Off where other Python threads must stay responsive (the ROS node): two busy threads make
-    # the GIL reach a third one late (executor stalls up to 2.5 s in scripts/bench_ros_load.py).
+    # Two busy threads make the GIL reach a third one late: where other Python threads must stay
+    # responsive, run the pipeline in its own process (pipeline.process; the ROS node does).
     parallel_stages: bool = True
 
 

@@ -9,6 +9,7 @@ with its prompt. t2g-launch's tests cover the default sensor-data QoS.
 from __future__ import annotations
 
 import itertools
+import os
 import re
 import signal
 import time
@@ -241,6 +242,15 @@ def test_accepted_parameter_changes_take_effect(probe, object_points):
         assert res["ok"] is True and len(res["grasps"]) == 3
     finally:
         probe.set_params(NODE, {"num_grasps": NUM, **TIMING, "marker_color_by": "rank"})
+
+
+def test_serves_on_after_its_inference_process_is_killed(graph, probe, object_points):
+    child = int(re.search(r"by inference process (\d+)", graph.log("node")).group(1))
+    os.kill(child, signal.SIGKILL)
+    time.sleep(0.5)
+    res = probe.ask(PROMPT, cloud=_cloud(object_points["mug"]))  # a new inference process answers
+    assert res["ok"] is True, res["error"]
+    assert graph.procs["node"].poll() is None
 
 
 def test_sigint_stops_the_node_cleanly(graph, probe):

@@ -1,0 +1,85 @@
+"""Text2GraspProcess: the pipeline in a child process gives the in-process answers, passes bad
+input back as InputError, and survives its child being killed."""
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from t2g_core.errors import InputError
+from t2g_core.pipeline.process import InferenceProcessError, ProcessSpec, Text2GraspProcess
+
+FAST = {"diffusion_steps": 6, "opt_iterations": 4}
+PROMPT = "grasp the handle of the mug"
+
+
+@pytest.fixture(scope="module")
+def remote():
+    with Text2GraspProcess() as proc:
+        yield proc
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+def test_same_grasps_as_in_process(remote, pipe, mug_cloud):
+    a = remote.synthesize(mug_cloud, PROMPT, 3, seed=5, **FAST)
+    b = pipe.synthesize(mug_cloud, PROMPT, 3, seed=5, **FAST)
+    assert a.part == b.part == "handle" and a.category == "mug"
+    np.testing.assert_allclose(a.pose, b.pose, atol=1e-5)
+    np.testing.assert_allclose(a.vertices, b.vertices, atol=1e-6)
+    assert remote.pid != os.getpid()
+
+
+def test_bad_input_comes_back_as_input_error(remote, mug_cloud):
+    with pytest.raises(InputError, match="empty"):
+        remote.synthesize(np.zeros((0, 3)), PROMPT, 2, seed=0, **FAST)
+    with pytest.raises(InputError, match="num_grasps"):
+        remote.synthesize(mug_cloud, PROMPT, 0)
+    assert len(remote.synthesize(mug_cloud, PROMPT, 2, seed=0, **FAST)) == 2  # still serving
+
+
+def test_a_killed_child_fails_the_call_in_hand_and_restarts(remote, mug_cloud):
+    first = remote.pid
+    errors: list[BaseException] = []
+
+    def call() -> None:
+        try:  # long enough to be killed while it runs
+            remote.synthesize(mug_cloud, PROMPT, 20, seed=0, diffusion_steps=100, opt_iterations=400)
+        except BaseException as exc:  # noqa: BLE001 - the test inspects it
+            errors.append(exc)
+
+    worker = threading.Thread(target=call)
+    worker.start()
+    time.sleep(0.5)
+    os.kill(first, signal.SIGKILL)
+    worker.join(60)
+    assert len(errors) == 1 and isinstance(errors[0], InferenceProcessError), errors
+    assert "died during the request" in str(errors[0])
+    res = remote.synthesize(mug_cloud, PROMPT, 2, seed=0, **FAST)
+    assert len(res) == 2 and remote.pid not in (None, first) and not _alive(first)
+
+
+def test_a_bad_setup_raises_input_error_from_the_child(tmp_path, monkeypatch):
+    monkeypatch.delenv("T2G_MANO_PATH", raising=False)
+    monkeypatch.delenv("MANO_MODEL_DIR", raising=False)
+    with pytest.raises(InputError, match="MANO"):
+        Text2GraspProcess(ProcessSpec(hand="mano", mano_path=str(tmp_path / "missing" / "MANO_RIGHT.pkl")))
+
+
+def test_closed_process_refuses_calls(mug_cloud):
+    proc = Text2GraspProcess()
+    pid = proc.pid
+    proc.close()
+    assert proc.pid is None and not _alive(pid)
+    with pytest.raises(InferenceProcessError, match="closed"):
+        proc.synthesize(mug_cloud, PROMPT, 2)
