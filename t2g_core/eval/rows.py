@@ -22,7 +22,10 @@ class RowSpec:
     phrasings (``t2g_core.text.paraphrase``); view: the input cloud, "canonical"
     (sampled from the mesh in the object frame), "rotated" (the same cloud
     under a random rotation; grasps are mapped back) or "partial" (one
-    camera's visible points). Metrics always use the full mesh in the object frame.
+    camera's visible points). canonical_prompts: the pipeline hands the networks the template
+    prompt of the parsed category and part (its default); False gives them the row's own words,
+    which measures how well the networks themselves follow other phrasings.
+    Metrics always use the full mesh in the object frame.
     """
 
     source: str = "model"
@@ -31,12 +34,14 @@ class RowSpec:
     opt_mode: str = "finger_part"
     prompts: str = "template"
     view: str = "canonical"
+    canonical_prompts: bool = True
 
 
 ROW_SPECS: dict[str, RowSpec] = {
     "Test_GT": RowSpec(source="gt"),
     "Ours_template": RowSpec(),
     "Ours_personalised": RowSpec(prompts="heldout"),
+    "Ours_personalised_raw": RowSpec(prompts="heldout", canonical_prompts=False),
     "Base_VAE": RowSpec(generator="vae", opt_mode="none"),
     "Base_diffusion": RowSpec(opt_mode="none"),
     "Add_fusion": RowSpec(generator="diffusion_add", opt_mode="none"),
@@ -52,7 +57,7 @@ ROWS: tuple[str, ...] = tuple(ROW_SPECS)
 # The markdown layout: (title, rows) per table, as in the paper (GT / baselines / ours; ablations).
 TABLES: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("Table 1: comparison with the ground truth and the baselines",
-     ("Test_GT", "Base_VAE", "Base_diffusion", "Ours_template", "Ours_personalised")),
+     ("Test_GT", "Base_VAE", "Base_diffusion", "Ours_template", "Ours_personalised", "Ours_personalised_raw")),
     ("Table 2: ablations (fusion; contact optimisation)",
      ("Add_fusion", "Base_diffusion", "Opt_global", "Opt_finger", "Opt_finger_part")),
     ("Generalisation (unseen categories, rotated and partial clouds)",

@@ -27,7 +27,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import torch
 
-from t2g_core.data.taxonomy import CATEGORY_BY_KEY, PART_DISPLAY
+from t2g_core.data.taxonomy import CATEGORY_BY_KEY, PART_DISPLAY, template_prompt
 from t2g_core.errors import InputError
 from t2g_core.geometry.sampling import subsample_points
 from t2g_core.geometry.validate import check_points
@@ -64,6 +64,11 @@ class PipelineConfig:
     # Two busy threads make the GIL reach a third one late: where other Python threads must stay
     # responsive, run the pipeline in its own process (pipeline.process; the ROS node does).
     parallel_stages: bool = True
+    # The networks see the template prompt ("Grasp the handle of the mug") of the category and part
+    # the parser read from the user's words, when the category is known; else the words themselves.
+    # The parser knows synonyms and free phrasing; the networks only the phrasings they were trained
+    # on (TextSegNet IoU 0.92 with templates, 0.76 with held-out phrasings).
+    canonical_prompts: bool = True
 
 
 class Text2Grasp:
@@ -107,10 +112,12 @@ class Text2Grasp:
     # ------------------------------------------------------------------ public
     def synthesize(self, points, prompt: str, num_grasps: int = 20, seed: int | None = None, *,
                    category: str | None = None, opt_mode: str | None = None,
-                   opt_iterations: int | None = None, diffusion_steps: int | None = None) -> GraspSet:
+                   opt_iterations: int | None = None, diffusion_steps: int | None = None,
+                   canonical_prompt: bool | None = None) -> GraspSet:
         """Grasps for ``prompt`` on ``points`` (N, 3) m, any frame; ranked best first (see scoring.rank_key).
 
-        ``category`` is a hint when the prompt does not name the object.
+        ``category`` is a hint when the prompt does not name the object. ``canonical_prompt``
+        overrides ``PipelineConfig.canonical_prompts`` for this call.
         Raises ``InputError`` for bad input (message says what to change).
         """
         if not isinstance(num_grasps, (int, np.integer)) or not 1 <= int(num_grasps) <= 1024:
@@ -121,18 +128,23 @@ class Text2Grasp:
                             iterations=optim.iterations if opt_iterations is None else int(opt_iterations))
         with self._lock, _intra_op_threads(self.config.num_threads):
             return self._run(points, prompt, int(num_grasps), seed, category, optim,
-                             diffusion_steps or self.config.diffusion_steps)
+                             diffusion_steps or self.config.diffusion_steps,
+                             self.config.canonical_prompts if canonical_prompt is None else bool(canonical_prompt))
 
-    def segment(self, points, prompt: str, *, category: str | None = None, seed: int | None = None) -> PartMask:
-        """TextSegNet on its own: the probability that each input point lies on the named part."""
+    def segment(self, points, prompt: str, *, category: str | None = None, seed: int | None = None,
+                canonical_prompt: bool | None = None) -> PartMask:
+        """TextSegNet on its own: the probability that each input point lies on the named part
+        (``canonical_prompt`` as in ``synthesize``)."""
         pts = check_points(points, max_points=self.config.max_input_points)
+        canonical = self.config.canonical_prompts if canonical_prompt is None else bool(canonical_prompt)
         with self._lock, _intra_op_threads(self.config.num_threads):
             category, part, _ = self._parse(prompt, category)
-            prob = segment_part(self.segnet, self.text_encoder, pts, prompt, seed=seed)
+            words = template_prompt(category, part) if canonical and category is not None else prompt
+            prob = segment_part(self.segnet, self.text_encoder, pts, words, seed=seed)
         return PartMask(points=pts, probability=prob, prompt=prompt, part=part, category=category)
 
     # ------------------------------------------------------------------ stages
-    def _run(self, points, prompt, num, seed, category, optim: OptimConfig, steps) -> GraspSet:
+    def _run(self, points, prompt, num, seed, category, optim: OptimConfig, steps, canonical: bool) -> GraspSet:
         start = time.perf_counter()
         timings: dict[str, float] = {}
         clock = _Clock(timings)
@@ -140,6 +152,7 @@ class Text2Grasp:
         clock.lap("validate")
 
         category, part, parts = self._parse(prompt, category)
+        words = template_prompt(category, part) if canonical and category is not None else prompt
         clock.lap("parse")
 
         rng_seed = None if seed is None else int(seed)
@@ -148,12 +161,12 @@ class Text2Grasp:
         # second thread while the diffusion samples (torch and cKDTree release the GIL), unless
         # parallel_stages is off.
         side_timings: dict[str, float] = {}
-        side = self._side.submit(self._part_field, sub, prompt, category, part, parts, rng_seed, side_timings) \
-            if self._side is not None else _done(self._part_field(sub, prompt, category, part, parts, rng_seed,
+        side = self._side.submit(self._part_field, sub, words, category, part, parts, rng_seed, side_timings) \
+            if self._side is not None else _done(self._part_field(sub, words, category, part, parts, rng_seed,
                                                                    side_timings))
         clock.restart()  # submitting is not a stage
         try:
-            vec = generate_grasps(self.generator, self.text_encoder, pts, prompt, num, seed=rng_seed, steps=steps,
+            vec = generate_grasps(self.generator, self.text_encoder, pts, words, num, seed=rng_seed, steps=steps,
                                   hand=self.hand)
             g = {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(vec).items()}
             clock.lap("diffusion")
@@ -223,8 +236,6 @@ class Text2Grasp:
         points. Unknown category: the named part against the rest; finding too
         few points there is an InputError (the object may not have that part).
         """
-        from t2g_core.data.taxonomy import template_prompt
-
         if category is None:
             prob = segment_part(self.segnet, self.text_encoder, sub, prompt, seed=seed)
             labels = (prob < 0.5).astype(np.int64)  # 0: the named part, 1: the rest

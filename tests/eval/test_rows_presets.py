@@ -8,7 +8,8 @@ from t2g_core.metrics import ROW_KEYS
 
 # The contract (INTERFACES.md, "JSON of t2g eval").
 CONTRACT_ROWS = {"Test_GT", "Ours_template", "Ours_personalised", "Base_VAE", "Base_diffusion", "Add_fusion",
-                 "Opt_global", "Opt_finger", "Opt_finger_part", "Ours_unseen", "Ours_rotated", "Ours_partial"}
+                 "Opt_global", "Opt_finger", "Opt_finger_part", "Ours_unseen", "Ours_rotated", "Ours_partial",
+                 "Ours_personalised_raw"}
 CONTRACT_COLUMNS = ["pd_cm", "siv_cm3", "sd_cm_mean", "sd_cm_std", "entropy", "cluster_size_cm", "part_acc",
                     "contact_ratio", "n_grasps"]
 

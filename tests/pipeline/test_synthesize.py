@@ -35,6 +35,18 @@ def test_deterministic_for_a_seed(pipe, mug_cloud):
     np.testing.assert_allclose(a.transl, b.transl, atol=1e-6)
 
 
+def test_phrasings_of_one_part_reach_the_networks_as_its_template(pipe, mug_cloud):
+    a = pipe.synthesize(mug_cloud, "grasp the handle of the mug", 3, seed=2, **FAST)
+    b = pipe.synthesize(mug_cloud, "could you pick the mug up by its handle, please", 3, seed=2, **FAST)
+    assert (a.part, a.category) == (b.part, b.category) == ("handle", "mug")
+    assert b.prompt == "could you pick the mug up by its handle, please"
+    np.testing.assert_allclose(a.pose, b.pose, atol=1e-5)
+    raw = pipe.synthesize(mug_cloud, b.prompt, 3, seed=2, canonical_prompt=False, **FAST)
+    assert not np.allclose(raw.pose, b.pose, atol=1e-3)  # the words themselves condition the networks
+    mask = pipe.segment(mug_cloud, b.prompt, seed=0)
+    np.testing.assert_allclose(mask.probability, pipe.segment(mug_cloud, a.prompt, seed=0).probability)
+
+
 def test_follows_a_rigid_motion_of_the_cloud(pipe, mug_cloud):
     """A translated cloud gives hands translated by the same amount (same seed)."""
     shift = np.array([0.3, -0.2, 0.1])
