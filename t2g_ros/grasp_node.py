@@ -76,6 +76,8 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("num_grasps", 20, "grasps per request, ranked best first", bounds=(1, 256)),
     ParamSpec("diffusion_steps", 100, "denoising steps (fewer: faster, coarser)", bounds=(1, 100)),
     ParamSpec("opt_iterations", 200, "contact optimisation iterations (0: none)", bounds=(0, 1000)),
+    ParamSpec("candidates_per_grasp", 2, "grasps optimised per grasp published; the best are kept "
+              "(1: fastest)", bounds=(1, 8)),
     ParamSpec("seed", -1, "random seed of each request (-1: a new random one each time)", bounds=(-1, 2**31 - 1)),
     ParamSpec("cloud_qos", "sensor_data", "QoS of the object_cloud subscription (best effort or reliable)",
               choices=tuple(CLOUD_QOS), read_only=True),
@@ -210,6 +212,7 @@ class GraspNode(Node):
             grasps = self.pipeline.synthesize(
                 points, req.prompt, num_grasps=p["num_grasps"], seed=seed,
                 diffusion_steps=p["diffusion_steps"], opt_iterations=p["opt_iterations"],
+                candidates_per_grasp=p["candidates_per_grasp"],
             )
         except InputError as exc:
             self._fail(req, str(exc), header)

@@ -69,6 +69,10 @@ class PipelineConfig:
     # The parser knows synonyms and free phrasing; the networks only the phrasings they were trained
     # on (TextSegNet IoU 0.92 with templates, 0.76 with held-out phrasings).
     canonical_prompts: bool = True
+    # Grasps made per grasp returned when the optimisation runs: all are optimised and scored
+    # (scoring.rank_key: contact on the named part first), the best ``num_grasps`` returned.
+    # Measured on the small test split: 85 -> 90 % on the named part with 2, for +1.0 s here.
+    candidates_per_grasp: int = 2
 
 
 class Text2Grasp:
@@ -113,15 +117,18 @@ class Text2Grasp:
     def synthesize(self, points, prompt: str, num_grasps: int = 20, seed: int | None = None, *,
                    category: str | None = None, opt_mode: str | None = None,
                    opt_iterations: int | None = None, diffusion_steps: int | None = None,
-                   canonical_prompt: bool | None = None) -> GraspSet:
+                   canonical_prompt: bool | None = None, candidates_per_grasp: int | None = None) -> GraspSet:
         """Grasps for ``prompt`` on ``points`` (N, 3) m, any frame; ranked best first (see scoring.rank_key).
 
-        ``category`` is a hint when the prompt does not name the object. ``canonical_prompt``
-        overrides ``PipelineConfig.canonical_prompts`` for this call.
+        ``category`` is a hint when the prompt does not name the object. ``canonical_prompt`` and
+        ``candidates_per_grasp`` override the ``PipelineConfig`` fields of those names for this call.
         Raises ``InputError`` for bad input (message says what to change).
         """
         if not isinstance(num_grasps, (int, np.integer)) or not 1 <= int(num_grasps) <= 1024:
             raise InputError(f"num_grasps must be an integer from 1 to 1024, got {num_grasps!r}")
+        candidates = self.config.candidates_per_grasp if candidates_per_grasp is None else candidates_per_grasp
+        if not isinstance(candidates, (int, np.integer)) or not 1 <= int(candidates) <= 8:
+            raise InputError(f"candidates_per_grasp must be an integer from 1 to 8, got {candidates!r}")
         optim = self.config.optim
         if opt_mode is not None or opt_iterations is not None:
             optim = replace(optim, mode=opt_mode or optim.mode,
@@ -129,7 +136,8 @@ class Text2Grasp:
         with self._lock, _intra_op_threads(self.config.num_threads):
             return self._run(points, prompt, int(num_grasps), seed, category, optim,
                              diffusion_steps or self.config.diffusion_steps,
-                             self.config.canonical_prompts if canonical_prompt is None else bool(canonical_prompt))
+                             self.config.canonical_prompts if canonical_prompt is None else bool(canonical_prompt),
+                             int(candidates))
 
     def segment(self, points, prompt: str, *, category: str | None = None, seed: int | None = None,
                 canonical_prompt: bool | None = None) -> PartMask:
@@ -144,7 +152,8 @@ class Text2Grasp:
         return PartMask(points=pts, probability=prob, prompt=prompt, part=part, category=category)
 
     # ------------------------------------------------------------------ stages
-    def _run(self, points, prompt, num, seed, category, optim: OptimConfig, steps, canonical: bool) -> GraspSet:
+    def _run(self, points, prompt, num, seed, category, optim: OptimConfig, steps, canonical: bool,
+             candidates: int) -> GraspSet:
         start = time.perf_counter()
         timings: dict[str, float] = {}
         clock = _Clock(timings)
@@ -156,6 +165,8 @@ class Text2Grasp:
         clock.lap("parse")
 
         rng_seed = None if seed is None else int(seed)
+        optimising = optim.mode != "none" and optim.iterations > 0
+        made = num * candidates if optimising else num
         sub = pts[subsample_points(pts, min(self.config.field_points, len(pts)), seed=rng_seed)]
         # The segmenter and the object field do not depend on the sampled grasps: they run on a
         # second thread while the diffusion samples (torch and cKDTree release the GIL), unless
@@ -166,7 +177,7 @@ class Text2Grasp:
                                                                    side_timings))
         clock.restart()  # submitting is not a stage
         try:
-            vec = generate_grasps(self.generator, self.text_encoder, pts, words, num, seed=rng_seed, steps=steps,
+            vec = generate_grasps(self.generator, self.text_encoder, pts, words, made, seed=rng_seed, steps=steps,
                                   hand=self.hand)
             g = {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(vec).items()}
             clock.lap("diffusion")
@@ -182,7 +193,7 @@ class Text2Grasp:
             out = self.hand(res.pose, res.betas, res.transl)
         fingers = g["fingers"].cpu().numpy().astype(np.int8)
         scores = score_grasps(out.vertices, self.hand.tip_vertex_ids, fingers, sub, labels, part_names, part, field)
-        order = np.argsort(-scores["score"], kind="stable")
+        order = np.argsort(-scores["score"], kind="stable")[:num]  # the best num of the candidates
         clock.lap("score")
         timings["total"] = time.perf_counter() - start  # wall time: segment and field overlap diffusion
         o = torch.as_tensor(order, device=self.device)

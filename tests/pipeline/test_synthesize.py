@@ -47,6 +47,28 @@ def test_phrasings_of_one_part_reach_the_networks_as_its_template(pipe, mug_clou
     np.testing.assert_allclose(mask.probability, pipe.segment(mug_cloud, a.prompt, seed=0).probability)
 
 
+def test_the_best_of_the_candidates_are_returned(mug_cloud):
+    from dataclasses import replace
+
+    from t2g_core import Text2Grasp
+
+    one = Text2Grasp.from_pretrained()
+    one.config = replace(one.config, candidates_per_grasp=1)
+    many = Text2Grasp(one.hand, one.generator, one.segnet, one.text_encoder,
+                      replace(one.config, candidates_per_grasp=3), meta=one.meta)
+    every = one.synthesize(mug_cloud, "grasp the handle of the mug", 12, seed=1, **FAST)  # ranked
+    best = many.synthesize(mug_cloud, "grasp the handle of the mug", 4, seed=1, **FAST)   # 4 of those 12
+    assert len(best) == 4
+    np.testing.assert_allclose(best.pose, every.pose[:4], atol=1e-5)
+    np.testing.assert_allclose(best.scores["score"], every.scores["score"][:4], atol=1e-6)
+    # without optimisation nothing is chosen: the diffusion's own grasps
+    c = one.synthesize(mug_cloud, "grasp the handle of the mug", 4, seed=1, opt_iterations=0, diffusion_steps=10)
+    d = many.synthesize(mug_cloud, "grasp the handle of the mug", 4, seed=1, opt_iterations=0, diffusion_steps=10)
+    np.testing.assert_allclose(c.pose, d.pose, atol=1e-6)
+    with pytest.raises(InputError, match="candidates_per_grasp"):
+        one.synthesize(mug_cloud, "grasp the handle of the mug", 4, candidates_per_grasp=0)
+
+
 def test_follows_a_rigid_motion_of_the_cloud(pipe, mug_cloud):
     """A translated cloud gives hands translated by the same amount (same seed)."""
     shift = np.array([0.3, -0.2, 0.1])
