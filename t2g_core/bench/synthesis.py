@@ -12,7 +12,7 @@ from __future__ import annotations
 import resource
 import time
 from collections import defaultdict
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +32,8 @@ BASELINES = {"vae": ("vae", "none"), "no_opt": ("diffusion", "none")}
 class BenchOptions:
     """num_runs timed calls after ``warmup`` untimed ones (latency and each baseline);
     throughput_runs timed calls per batch size in ``THROUGHPUT_SIZES``;
-    opt_iterations / diffusion_steps: None keeps the pipeline defaults (200, T = 100)."""
+    opt_iterations / diffusion_steps / candidates_per_grasp: None keeps the pipeline defaults
+    (200, T = 100, 2)."""
 
     num_runs: int = 20
     warmup: int = 3
@@ -41,6 +42,7 @@ class BenchOptions:
     num_points: int = 2048
     opt_iterations: int | None = None
     diffusion_steps: int | None = None
+    candidates_per_grasp: int | None = None
     device: str = "cpu"
     seed: int = 0
 
@@ -75,7 +77,8 @@ def _timed(pipe, points, opts: BenchOptions, num: int, runs: int, bar, *, opt_mo
     for i in range(warmup + runs):
         start = time.perf_counter()
         res = pipe.synthesize(points, PROMPT, num, seed=opts.seed + i, opt_mode=opt_mode,
-                              opt_iterations=opts.opt_iterations, diffusion_steps=opts.diffusion_steps)
+                              opt_iterations=opts.opt_iterations, diffusion_steps=opts.diffusion_steps,
+                              candidates_per_grasp=opts.candidates_per_grasp)
         wall = time.perf_counter() - start
         if i >= warmup:
             walls.append(wall)
@@ -117,6 +120,7 @@ def run_bench(opts: BenchOptions = BenchOptions(), checkpoints: str | Path | Non
         "throughput_grasps_per_s": throughput,
         "peak_rss_mb": peak_rss_mb(),
         "baselines": baselines,
+        "options": asdict(opts),  # what was timed (None: the pipeline's default)
     }
 
 

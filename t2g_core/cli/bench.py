@@ -22,6 +22,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--num-grasps", type=int, default=20, help="grasps per call for the latency (default 20)")
     p.add_argument("--opt-iterations", type=int, default=None, help="optimisation iterations (default 200)")
     p.add_argument("--diffusion-steps", type=int, default=None, help="reverse diffusion steps (default T = 100)")
+    p.add_argument("--candidates-per-grasp", type=int, default=None,
+                   help="grasps optimised per grasp returned (default 2; 1: fastest)")
     p.add_argument("--device", default="cpu", help="cpu or cuda")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -32,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
 
     base = QUICK if args.quick else BenchOptions()
     changes = {"num_runs": args.num_runs, "warmup": args.warmup, "opt_iterations": args.opt_iterations,
-               "diffusion_steps": args.diffusion_steps}
+               "diffusion_steps": args.diffusion_steps, "candidates_per_grasp": args.candidates_per_grasp}
     opts = replace(base, num_grasps=args.num_grasps, device=args.device,
                    **{k: v for k, v in changes.items() if v is not None})
     result = run_bench(opts, args.checkpoints, progress=not args.no_progress)

@@ -9,17 +9,20 @@ from t2g_core.cli import main
 from t2g_core.errors import InputError
 
 # INTERFACES.md, "JSON of t2g bench".
-TOP_KEYS = ["device", "num_grasps", "latency_s", "stages_s", "throughput_grasps_per_s", "peak_rss_mb", "baselines"]
+TOP_KEYS = ["device", "num_grasps", "latency_s", "stages_s", "throughput_grasps_per_s", "peak_rss_mb", "baselines",
+            "options"]  # options: an extension
 
 
 def test_quick_bench_json_schema(checkpoints, tmp_path, capsys):
     path = tmp_path / "bench.json"
     rc = main(["bench", "--quick", "--num-runs", "2", "--warmup", "1", "--num-grasps", "4", "--opt-iterations", "2",
-               "--diffusion-steps", "3", "--checkpoints", str(checkpoints), "--no-progress", "--json", str(path)])
+               "--diffusion-steps", "3", "--candidates-per-grasp", "1", "--checkpoints", str(checkpoints),
+               "--no-progress", "--json", str(path)])
     assert rc == 0
     result = json.loads(path.read_text())
     assert list(result) == TOP_KEYS
     assert result["device"] == "cpu" and result["num_grasps"] == 4
+    assert result["options"]["candidates_per_grasp"] == 1 and result["options"]["opt_iterations"] == 2
     lat = result["latency_s"]
     assert list(lat) == ["p50", "p95"] and 0 < lat["p50"] <= lat["p95"]
     stages = result["stages_s"]
