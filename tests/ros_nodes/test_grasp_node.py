@@ -244,6 +244,14 @@ def test_accepted_parameter_changes_take_effect(probe, object_points):
         probe.set_params(NODE, {"num_grasps": NUM, **TIMING, "marker_color_by": "rank"})
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
 def test_serves_on_after_its_inference_process_is_killed(graph, probe, object_points):
     child = int(re.search(r"by inference process (\d+)", graph.log("node")).group(1))
     os.kill(child, signal.SIGKILL)
@@ -253,9 +261,18 @@ def test_serves_on_after_its_inference_process_is_killed(graph, probe, object_po
     assert graph.procs["node"].poll() is None
 
 
-def test_sigint_stops_the_node_cleanly(graph, probe):
+def test_sigint_during_a_request_stops_the_node_and_its_inference_process(graph, probe, object_points):
+    child = int(re.findall(r"by inference process (\d+)", graph.log("node"))[-1])
+    assert probe.set_params(NODE, {"num_grasps": 64, "opt_iterations": 1000})[0].successful  # a long request
+    probe.send_cloud(_cloud(object_points["mug"]))
+    probe.pubs["grasp_prompt"].publish(String(data=PROMPT))
+    time.sleep(2.0)  # the request is running
     assert graph.stop("node", signal.SIGINT) == 0
     assert "Traceback" not in graph.log("node")
+    deadline = time.monotonic() + 10.0
+    while _alive(child) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _alive(child), "the inference process outlived the node"
 
 
 def test_a_bad_start_parameter_stops_with_a_message(ros, tmp_path):
