@@ -37,7 +37,7 @@ class OptimConfig:
     lambda_part: float = 1.0
     lambda_rest: float = 0.3
     w_contact: float = 50.0
-    w_penetration: float = 3000.0
+    w_penetration: float = 10000.0
     w_limit: float = 1.0
     w_self: float = 100.0
     w_prior: float = 0.05  # keeps the pose near the network's proposal
