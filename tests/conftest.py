@@ -1,6 +1,8 @@
 """Fixtures shared by several test areas."""
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from t2g_core.errors import InputError
@@ -18,3 +20,18 @@ def checkpoints():
     if missing:
         pytest.skip(f"checkpoints {missing} missing in {folder}")
     return folder
+
+
+def _pid_alive(pid: int) -> bool:
+    """Whether a process with this id exists (an unreaped zombie counts as alive)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+@pytest.fixture(scope="session")
+def pid_alive():
+    """``pid_alive(pid) -> bool``, for tests that check child processes are gone."""
+    return _pid_alive

@@ -135,24 +135,21 @@ class Text2Grasp:
                             iterations=optim.iterations if opt_iterations is None else int(opt_iterations))
         with self._lock, _intra_op_threads(self.config.num_threads):
             return self._run(points, prompt, int(num_grasps), seed, category, optim,
-                             diffusion_steps or self.config.diffusion_steps,
-                             self.config.canonical_prompts if canonical_prompt is None else bool(canonical_prompt),
-                             int(candidates))
+                             diffusion_steps or self.config.diffusion_steps, canonical_prompt, int(candidates))
 
     def segment(self, points, prompt: str, *, category: str | None = None, seed: int | None = None,
                 canonical_prompt: bool | None = None) -> PartMask:
         """TextSegNet on its own: the probability that each input point lies on the named part
         (``canonical_prompt`` as in ``synthesize``)."""
         pts = check_points(points, max_points=self.config.max_input_points)
-        canonical = self.config.canonical_prompts if canonical_prompt is None else bool(canonical_prompt)
         with self._lock, _intra_op_threads(self.config.num_threads):
             category, part, _ = self._parse(prompt, category)
-            words = template_prompt(category, part) if canonical and category is not None else prompt
+            words = self._network_prompt(prompt, category, part, canonical_prompt)
             prob = segment_part(self.segnet, self.text_encoder, pts, words, seed=seed)
         return PartMask(points=pts, probability=prob, prompt=prompt, part=part, category=category)
 
     # ------------------------------------------------------------------ stages
-    def _run(self, points, prompt, num, seed, category, optim: OptimConfig, steps, canonical: bool,
+    def _run(self, points, prompt, num, seed, category, optim: OptimConfig, steps, canonical: bool | None,
              candidates: int) -> GraspSet:
         start = time.perf_counter()
         timings: dict[str, float] = {}
@@ -161,7 +158,7 @@ class Text2Grasp:
         clock.lap("validate")
 
         category, part, parts = self._parse(prompt, category)
-        words = template_prompt(category, part) if canonical and category is not None else prompt
+        words = self._network_prompt(prompt, category, part, canonical)
         clock.lap("parse")
 
         rng_seed = None if seed is None else int(seed)
@@ -214,6 +211,12 @@ class Text2Grasp:
             field = build_object_field(sub, labels == part_names.index(part), device=self.device)
             clock.lap("field")
         return labels, part_names, field
+
+    def _network_prompt(self, prompt: str, category: str | None, part: str, canonical: bool | None) -> str:
+        """What the networks read: the template prompt of (category, part) when ``canonical`` (None:
+        ``PipelineConfig.canonical_prompts``) and the category is known, else the user's words."""
+        use = self.config.canonical_prompts if canonical is None else bool(canonical)
+        return template_prompt(category, part) if use and category is not None else prompt
 
     def _parse(self, prompt, category_hint) -> tuple[str | None, str, tuple[str, ...]]:
         if not isinstance(prompt, str):

@@ -23,14 +23,6 @@ def remote():
         yield proc
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    return True
-
-
 def test_same_grasps_as_in_process(remote, pipe, mug_cloud):
     a = remote.synthesize(mug_cloud, PROMPT, 3, seed=5, **FAST)
     b = pipe.synthesize(mug_cloud, PROMPT, 3, seed=5, **FAST)
@@ -48,7 +40,7 @@ def test_bad_input_comes_back_as_input_error(remote, mug_cloud):
     assert len(remote.synthesize(mug_cloud, PROMPT, 2, seed=0, **FAST)) == 2  # still serving
 
 
-def test_a_killed_child_fails_the_call_in_hand_and_restarts(remote, mug_cloud):
+def test_a_killed_child_fails_the_call_in_hand_and_restarts(remote, mug_cloud, pid_alive):
     first = remote.pid
     errors: list[BaseException] = []
 
@@ -66,7 +58,7 @@ def test_a_killed_child_fails_the_call_in_hand_and_restarts(remote, mug_cloud):
     assert len(errors) == 1 and isinstance(errors[0], InferenceProcessError), errors
     assert "died during the request" in str(errors[0])
     res = remote.synthesize(mug_cloud, PROMPT, 2, seed=0, **FAST)
-    assert len(res) == 2 and remote.pid not in (None, first) and not _alive(first)
+    assert len(res) == 2 and remote.pid not in (None, first) and not pid_alive(first)
 
 
 def test_a_bad_setup_raises_input_error_from_the_child(tmp_path, monkeypatch):
@@ -76,10 +68,10 @@ def test_a_bad_setup_raises_input_error_from_the_child(tmp_path, monkeypatch):
         Text2GraspProcess(ProcessSpec(hand="mano", mano_path=str(tmp_path / "missing" / "MANO_RIGHT.pkl")))
 
 
-def test_closed_process_refuses_calls(mug_cloud):
+def test_closed_process_refuses_calls(mug_cloud, pid_alive):
     proc = Text2GraspProcess()
     pid = proc.pid
     proc.close()
-    assert proc.pid is None and not _alive(pid)
+    assert proc.pid is None and not pid_alive(pid)
     with pytest.raises(InferenceProcessError, match="closed"):
         proc.synthesize(mug_cloud, PROMPT, 2)
