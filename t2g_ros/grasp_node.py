@@ -130,8 +130,9 @@ class GraspNode(Node):
             hand=p["hand"], mano_path=p["mano_path"] or None, device=p["device"],
             checkpoint_dir=p["checkpoint_dir"] or None,
         ))
+        self._inference_pid = self.pipeline.pid
         self.get_logger().info(f"model loaded in {self.pipeline.load_seconds:.1f} s by inference process "
-                               f"{self.pipeline.pid} (hand {p['hand']}, {p['device']})")
+                               f"{self._inference_pid} (hand {p['hand']}, {p['device']})")
 
         self._count = 0
         self._closing = threading.Event()
@@ -209,11 +210,14 @@ class GraspNode(Node):
             limit = self.pipeline.config.max_input_points
             if len(points) > limit:  # max_points may allow more than the pipeline takes
                 points = points[subsample_points(points, limit, seed=seed)]
-            grasps = self.pipeline.synthesize(
-                points, req.prompt, num_grasps=p["num_grasps"], seed=seed,
-                diffusion_steps=p["diffusion_steps"], opt_iterations=p["opt_iterations"],
-                candidates_per_grasp=p["candidates_per_grasp"],
-            )
+            try:
+                grasps = self.pipeline.synthesize(
+                    points, req.prompt, num_grasps=p["num_grasps"], seed=seed,
+                    diffusion_steps=p["diffusion_steps"], opt_iterations=p["opt_iterations"],
+                    candidates_per_grasp=p["candidates_per_grasp"],
+                )
+            finally:
+                self._log_restart()
         except InputError as exc:
             self._fail(req, str(exc), header)
             return
@@ -239,6 +243,14 @@ class GraspNode(Node):
         self.get_logger().info(f"{req.request_id}: {len(grasps)} grasps in {latency:.2f} s")
 
     # --- helpers --------------------------------------------------------------------------
+    def _log_restart(self) -> None:
+        """Log when the inference process was started again (the previous one died)."""
+        pid = self.pipeline.pid
+        if pid is not None and pid != self._inference_pid:
+            self._inference_pid = pid
+            self.get_logger().warning(f"model reloaded in {self.pipeline.load_seconds:.1f} s by inference "
+                                      f"process {pid}: the previous one died")
+
     def _fail(self, req: GraspRequest, error: str, header: Header, level: str = "ERROR") -> None:
         """Publish the ok: false result and status of a request, and log it."""
         result = error_result(request_id=req.request_id, prompt=req.prompt, frame_id=header.frame_id,

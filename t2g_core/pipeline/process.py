@@ -101,7 +101,8 @@ class Text2GraspProcess:
         self._closed = False
         self._proc: Any = None
         self._conn: Any = None
-        self.load_seconds = self._start()
+        self.load_seconds = 0.0  # of the latest start
+        self._start()
 
     @property
     def config(self) -> PipelineConfig:
@@ -111,7 +112,7 @@ class Text2GraspProcess:
     def pid(self) -> int | None:
         return None if self._proc is None else self._proc.pid
 
-    def _start(self) -> float:
+    def _start(self) -> None:
         start = time.perf_counter()
         parent, child = self._ctx.Pipe()
         proc = self._ctx.Process(target=_serve, args=(self.spec, child), name="t2g-inference", daemon=True)
@@ -130,7 +131,7 @@ class Text2GraspProcess:
                 raise InputError(payload)
             raise InferenceProcessError(f"the inference process could not load the models:\n{payload}")
         self._proc, self._conn = proc, parent
-        return time.perf_counter() - start
+        self.load_seconds = time.perf_counter() - start
 
     def synthesize(self, points, prompt: str, num_grasps: int = 20, seed: int | None = None,
                    **kwargs: Any) -> GraspSet:

@@ -244,24 +244,20 @@ def test_accepted_parameter_changes_take_effect(probe, object_points):
         probe.set_params(NODE, {"num_grasps": NUM, **TIMING, "marker_color_by": "rank"})
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    return True
-
-
-def test_serves_on_after_its_inference_process_is_killed(graph, probe, object_points):
+def test_serves_on_after_its_inference_process_is_killed(graph, probe, object_points, pid_alive):
     child = int(re.search(r"by inference process (\d+)", graph.log("node")).group(1))
     os.kill(child, signal.SIGKILL)
     time.sleep(0.5)
-    res = probe.ask(PROMPT, cloud=_cloud(object_points["mug"]))  # a new inference process answers
+    # A new inference process loads the models and answers (minutes on a loaded CI machine).
+    res = probe.ask(PROMPT, cloud=_cloud(object_points["mug"]), timeout=300.0)
     assert res["ok"] is True, res["error"]
     assert graph.procs["node"].poll() is None
+    restarted = int(re.findall(r"by inference process (\d+)", graph.log("node"))[-1])
+    assert restarted != child and pid_alive(restarted)  # the log names the new process
 
 
-def test_sigint_during_a_request_stops_the_node_and_its_inference_process(graph, probe, object_points):
+def test_sigint_during_a_request_stops_the_node_and_its_inference_process(graph, probe, object_points,
+                                                                          pid_alive):
     child = int(re.findall(r"by inference process (\d+)", graph.log("node"))[-1])
     assert probe.set_params(NODE, {"num_grasps": 64, "opt_iterations": 1000})[0].successful  # a long request
     probe.send_cloud(_cloud(object_points["mug"]))
@@ -270,9 +266,9 @@ def test_sigint_during_a_request_stops_the_node_and_its_inference_process(graph,
     assert graph.stop("node", signal.SIGINT) == 0
     assert "Traceback" not in graph.log("node")
     deadline = time.monotonic() + 10.0
-    while _alive(child) and time.monotonic() < deadline:
+    while pid_alive(child) and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert not _alive(child), "the inference process outlived the node"
+    assert not pid_alive(child), "the inference process outlived the node"
 
 
 def test_a_bad_start_parameter_stops_with_a_message(ros, tmp_path):
