@@ -24,7 +24,7 @@ from tqdm import tqdm
 from t2g_core import Text2Grasp
 from t2g_core.cli.output import write_json
 from t2g_core.data.objects import generate_object
-from t2g_core.data.schema import GRASP_DIM
+from t2g_core.domain.schema import GRASP_DIM
 from t2g_core.geometry.sampling import sample_surface
 from t2g_core.models.blocks import condition_index
 from t2g_core.models.diffusion.sampler import prepare_denoiser

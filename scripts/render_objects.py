@@ -13,7 +13,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from t2g_core.data.objects import generate_object, list_categories
-from t2g_core.data.splits import instance_seeds, splits_for
+from t2g_core.domain.splits import instance_seeds, splits_for
 from t2g_core.viz import palette
 from t2g_core.viz.grid import render_grid
 from t2g_core.viz.scene import Scene

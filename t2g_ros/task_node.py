@@ -31,7 +31,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Header, String
 
 from msg_adapters.grasp_msgs import MAX_ECHOED_PROMPT, diagnostic_array
-from t2g_core.data.taxonomy import CATEGORY_BY_KEY
+from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
 from t2g_core.errors import InputError
 from t2g_core.tasks import BACKENDS, TaskAnswer, TaskParser, make_task_parser
 from t2g_ros import params

@@ -2,7 +2,7 @@
 
 Plan: every (category, split, instance) of the preset is one job; its
 object comes from ``generate_object(category, instance_seed)`` with
-``instance_seeds`` of ``t2g_core.data.splits``, is centred at the centroid
+``instance_seeds`` of ``t2g_core.domain.splits``, is centred at the centroid
 of its stored surface samples (``schema``), and gets its grasps from
 ``t2g_core.data.grasps``. Each job's randomness comes from
 ``(seed, category, split, instance)`` only, so a build is the same for any
@@ -12,7 +12,7 @@ Jobs run in ``workers`` processes (one torch thread each; ``workers <= 1``
 runs them here). Each finished object is saved as a shard
 (``t2g_core.data.shards``); a rerun skips shards made under the same build
 key (preset, seed, hand and a digest of the code that makes shards). When every shard exists the split files, meshes and manifest are
-assembled (layout: ``t2g_core.data.schema``).
+assembled (layout: ``t2g_core.domain.schema``).
 """
 from __future__ import annotations
 
@@ -35,12 +35,12 @@ from t2g_core.data import manifest as manifest_mod
 from t2g_core.data.grasps.optimise import OptimConfig
 from t2g_core.data.grasps.scene import HandKit, hand_kit
 from t2g_core.data.grasps.synthesise import synthesise_object
-from t2g_core.data.npz_io import save_npz, sha256_files
+from t2g_core.domain.npz_io import save_npz, sha256_files
 from t2g_core.data.objects import generate_object
 from t2g_core.data.presets import BuildPreset
-from t2g_core.data.schema import GRASP_DIM, NUM_SURFACE_POINTS, SPLITS
+from t2g_core.domain.schema import GRASP_DIM, NUM_SURFACE_POINTS, SPLITS
 from t2g_core.data.shards import COUNT_FIELDS, Shard, build_key, load_shard, save_shard, shard_is_current, shard_path
-from t2g_core.data.splits import instance_seeds
+from t2g_core.domain.splits import instance_seeds
 from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.geometry.sampling import sample_surface
@@ -65,7 +65,7 @@ class ObjectJob:
 # What a shard's content depends on besides the preset, seed and hand: the object generators,
 # the synthesiser and this module. Any change to them makes old shards stale.
 _CODE_PACKAGES = ("t2g_core/data/objects", "t2g_core/data/grasps")
-_CODE_FILES = ("t2g_core/data/build.py", "t2g_core/data/splits.py", "t2g_core/data/schema.py")
+_CODE_FILES = ("t2g_core/data/build.py", "t2g_core/domain/splits.py", "t2g_core/domain/schema.py", "t2g_core/domain/taxonomy.py")
 
 
 def code_digest() -> str:

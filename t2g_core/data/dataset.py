@@ -1,4 +1,4 @@
-"""Torch datasets over a split of a built dataset (layout: ``t2g_core.data.schema``).
+"""Torch datasets over a split of a built dataset (layout: ``t2g_core.domain.schema``).
 
 ``GraspDataset`` (TextGraspDiff, CVAE): items are one view of an object
 (2,048 points, + normals) with ``grasps_per_cloud`` of its grasps and one
@@ -7,7 +7,7 @@ prompt per grasp naming the grasp's contact part. ``PartSegDataset``
 per-point mask of that part.
 
 Views (``ViewOptions``): an optional uniformly random SO(3) rotation of the
-object with its grasps rotated consistently (``augment.rotate_grasps``), an
+object with its grasps rotated consistently (``views.rotate_grasps``), an
 optional single-view partial cloud (hidden point removal from a random
 viewpoint), resampled to ``num_points``. Every cloud is then centred at the
 centroid of its observed points and the grasps are expressed in that centred
@@ -28,10 +28,11 @@ import numpy as np
 import torch
 from torch.utils.data import Dataset
 
-from t2g_core.data import augment, taxonomy
+from t2g_core.domain import taxonomy
+from t2g_core.geometry import views
 from t2g_core.models.canonical import canonical_rotation
-from t2g_core.data.npz_io import load_npz
-from t2g_core.data.schema import GRASP_DIM, SLICES, SPLIT_ARRAYS
+from t2g_core.domain.npz_io import load_npz
+from t2g_core.domain.schema import GRASP_DIM, SLICES, SPLIT_ARRAYS
 from t2g_core.errors import InputError
 
 MODEL_POINTS = 2048
@@ -168,11 +169,11 @@ def draw_view(
     the observed points after rotation).
     """
     if rng.random() < opts.partial_prob:
-        visible = augment.hidden_point_removal(points, augment.random_viewpoint(points, rng))
+        visible = views.hidden_point_removal(points, views.random_viewpoint(points, rng))
     else:
         visible = np.arange(len(points))
-    idx = visible[augment.resample_indices(len(visible), opts.num_points, rng)]
-    rot = augment.random_rotation(rng) if opts.rotate else np.eye(3)
+    idx = visible[views.resample_indices(len(visible), opts.num_points, rng)]
+    rot = views.random_rotation(rng) if opts.rotate else np.eye(3)
     centroid = points[visible].mean(0) @ rot.T
     return idx, rot, centroid
 
@@ -259,13 +260,13 @@ class GraspDataset(_ViewDataset):
         view, _, rot, c = self._view(obj, rng)
         g = a["g_vec"][gids].astype(np.float64)
         if self.opts.rotate:
-            g = augment.rotate_grasps(g, rot, self.root_joints[gids])
-        g = augment.translate_grasps(g, -c)
+            g = views.rotate_grasps(g, rot, self.root_joints[gids])
+        g = views.translate_grasps(g, -c)
         if self.canonical:
             to_canon = canonical_rotation(view["points"].numpy())
             view["points"] = view["points"] @ torch.from_numpy(to_canon.T.astype(np.float32))
             view["normals"] = view["normals"] @ torch.from_numpy(to_canon.T.astype(np.float32))
-            g = augment.rotate_grasps(g, to_canon, self.root_joints[gids])
+            g = views.rotate_grasps(g, to_canon, self.root_joints[gids])
         cat = str(a["obj_category"][obj])
         view["grasps"] = torch.from_numpy(g.astype(np.float32))
         parts = [self.split.part_name(obj, int(a["g_part"][i])) for i in gids]
@@ -283,11 +284,11 @@ class GraspDataset(_ViewDataset):
             rot = np.stack([canonical_rotation(p - c) for p, c in zip(pts, centre)])
             obj = self.split.a["g_obj"]
             g[:, SLICES["transl"]] -= centre[obj]
-            return augment.rotate_grasps(g, rot[obj], self.root_joints)
+            return views.rotate_grasps(g, rot[obj], self.root_joints)
         if not self.opts.rotate:
             return g
         rng = np.random.default_rng([self.seed, 1 << 31])
-        return augment.rotate_grasps(g, augment.random_rotations(len(g), rng), self.root_joints)
+        return views.rotate_grasps(g, views.random_rotations(len(g), rng), self.root_joints)
 
 
 class PartSegDataset(_ViewDataset):

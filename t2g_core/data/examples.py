@@ -10,7 +10,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from t2g_core.data.objects import generate_object
-from t2g_core.data.splits import instance_seeds
+from t2g_core.domain.splits import instance_seeds
 from t2g_core.geometry.sampling import sample_surface
 
 DEMO_CATEGORY = "mug"

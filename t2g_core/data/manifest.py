@@ -13,7 +13,7 @@ import torch
 import trimesh
 
 import t2g_core
-from t2g_core.data.schema import SPLITS
+from t2g_core.domain.schema import SPLITS
 from t2g_core.data.shards import COUNT_FIELDS, Shard
 from t2g_core.metrics import diversity
 

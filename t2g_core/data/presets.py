@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 
-from t2g_core.data.taxonomy import seen_categories, unseen_categories
+from t2g_core.domain.taxonomy import seen_categories, unseen_categories
 from t2g_core.errors import InputError
 
 

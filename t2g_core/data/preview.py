@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from t2g_core.data.npz_io import load_npz
-from t2g_core.data.schema import SLICES, SPLITS
+from t2g_core.domain.npz_io import load_npz
+from t2g_core.domain.schema import SLICES, SPLITS
 from t2g_core.errors import InputError
 
 

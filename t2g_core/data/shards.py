@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from t2g_core.data.grasps.filters import STAGES
-from t2g_core.data.npz_io import load_npz, save_npz
+from t2g_core.domain.npz_io import load_npz, save_npz
 
 COUNT_FIELDS = ("candidates",) + STAGES + ("simulated",)
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from t2g_core.data.dataset import SplitData
-from t2g_core.data.npz_io import load_npz
+from t2g_core.domain.npz_io import load_npz
 from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
 

@@ -12,8 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from t2g_core.data import augment, taxonomy
-from t2g_core.data.schema import SPLITS
+from t2g_core.domain import taxonomy
+from t2g_core.geometry import views
+from t2g_core.domain.schema import SPLITS
 from t2g_core.eval.objects import EvalObject
 from t2g_core.geometry.sampling import sample_surface
 from t2g_core.text.paraphrase import sample_prompt
@@ -55,11 +56,11 @@ def input_view(obj: EvalObject, kind: str, split: str, seed: int, num_points: in
     if kind == "partial":
         rng = _rng(seed, split, obj, _VIEW_TAG["partial"])
         dense = sample_surface(obj.mesh, max(num_points, PARTIAL_SOURCE_POINTS), seed=int(rng.integers(2**31)))
-        visible = augment.hidden_point_removal(dense.points, augment.random_viewpoint(dense.points, rng))
+        visible = views.hidden_point_removal(dense.points, views.random_viewpoint(dense.points, rng))
         return View(dense.points[visible], np.eye(3))
     cloud = sample_surface(obj.mesh, num_points, seed=int(base.integers(2**31))).points
     if kind == "rotated":
-        rot = augment.random_rotation(_rng(seed, split, obj, _VIEW_TAG["rotated"]))
+        rot = views.random_rotation(_rng(seed, split, obj, _VIEW_TAG["rotated"]))
         return View(cloud @ rot.T, rot)
     return View(cloud, np.eye(3))
 

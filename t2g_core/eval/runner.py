@@ -20,7 +20,7 @@ from tqdm import tqdm
 
 from t2g_core import metrics
 from t2g_core.data.dataset import read_manifest
-from t2g_core.data.schema import SLICES
+from t2g_core.domain.schema import SLICES
 from t2g_core.errors import InputError
 from t2g_core.eval import requests
 from t2g_core.eval.measure import PerGrasp, measure, null_row, row_of

@@ -26,9 +26,9 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm import tqdm
 
-from t2g_core.data import taxonomy
+from t2g_core.domain import taxonomy
 from t2g_core.data.dataset import SplitData, ViewOptions, draw_view
-from t2g_core.data.schema import SPLITS
+from t2g_core.domain.schema import SPLITS
 from t2g_core.errors import InputError
 from t2g_core.models.inference import segment_parts
 from t2g_core.text.paraphrase import sample_prompt

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from t2g_core.data.taxonomy import PART_DISPLAY
+from t2g_core.domain.taxonomy import PART_DISPLAY
 from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
 

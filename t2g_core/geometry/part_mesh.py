@@ -13,7 +13,7 @@ class PartMesh:
     vertices: (V, 3) float64, metres.
     faces: (F, 3) int64 vertex indices, counter-clockwise seen from outside.
     face_labels: (F,) int64 index into ``part_names`` or None when unlabelled.
-    part_names: part keys (``t2g_core.data.taxonomy``), one per label index.
+    part_names: part keys (``t2g_core.domain.taxonomy``), one per label index.
     category: category key or None.
     """
 

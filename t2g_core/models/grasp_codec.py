@@ -1,6 +1,6 @@
 """The 66-d grasp vector: pack/unpack, per-dimension normalisation, finger thresholding.
 
-Layout (``t2g_core.data.schema.SLICES``): pose 48 (axis-angle, global 3 then
+Layout (``t2g_core.domain.schema.SLICES``): pose 48 (axis-angle, global 3 then
 15 joints x 3) | betas 10 | transl 3 (metres) | fingers 5 (thumb .. little).
 """
 from __future__ import annotations
@@ -9,7 +9,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from t2g_core.data.schema import GRASP_DIM, SLICES
+from t2g_core.domain.schema import GRASP_DIM, SLICES
 
 FINGER_THRESHOLD = 0.5
 

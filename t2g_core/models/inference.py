@@ -14,8 +14,8 @@ import numpy as np
 import torch
 from scipy.spatial import cKDTree
 
-from t2g_core.data.augment import resample_indices, rotate_grasps, translate_grasps
-from t2g_core.data.schema import SLICES
+from t2g_core.geometry.views import resample_indices, rotate_grasps, translate_grasps
+from t2g_core.domain.schema import SLICES
 from t2g_core.errors import InputError
 from t2g_core.hand.base import rest_root_joint
 from t2g_core.models.canonical import canonical_rotation

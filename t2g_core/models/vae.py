@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import torch
 from torch import nn
 
-from t2g_core.data.schema import GRASP_DIM
+from t2g_core.domain.schema import GRASP_DIM
 from t2g_core.models.blocks import GraspHead, GraspTokens, GraspTransformer, TransformerConfig, condition_index
 from t2g_core.models.condition import ConditionConfig, ConditionEncoder
 from t2g_core.models.grasp_codec import GraspNormalizer

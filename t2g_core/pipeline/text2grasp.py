@@ -27,7 +27,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import torch
 
-from t2g_core.data.taxonomy import CATEGORY_BY_KEY, PART_DISPLAY, template_prompt
+from t2g_core.domain.taxonomy import CATEGORY_BY_KEY, PART_DISPLAY, template_prompt
 from t2g_core.errors import InputError
 from t2g_core.geometry.sampling import subsample_points
 from t2g_core.geometry.validate import check_points

@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Mapping
 
-from t2g_core.data import taxonomy
+from t2g_core.domain import taxonomy
 
 
 @dataclass(frozen=True)

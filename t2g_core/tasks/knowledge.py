@@ -14,7 +14,7 @@ from typing import Mapping
 
 import yaml
 
-from t2g_core.data import taxonomy
+from t2g_core.domain import taxonomy
 from t2g_core.text.normalize import stem_phrase
 from t2g_core.text.phrase_match import PhraseMatcher
 from t2g_core.text.vocabulary import vocabulary

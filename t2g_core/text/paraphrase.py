@@ -21,7 +21,7 @@ from importlib.resources import files
 import numpy as np
 import yaml
 
-from t2g_core.data import taxonomy
+from t2g_core.domain import taxonomy
 from t2g_core.errors import InputError
 from t2g_core.text.vocabulary import vocabulary
 

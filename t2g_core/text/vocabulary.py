@@ -1,6 +1,6 @@
 """Which words name which category and part: the taxonomy plus shipped extra words.
 
-Built from ``t2g_core.data.taxonomy`` (keys, display forms, synonyms), the
+Built from ``t2g_core.domain.taxonomy`` (keys, display forms, synonyms), the
 extra words in ``t2g_core/assets/text/vocabulary.yaml`` and, optionally, the
 categories and parts of a loaded checkpoint (``known_parts``), which are
 named by their keys ("tea_pot" -> "tea pot").
@@ -14,7 +14,7 @@ from typing import Mapping
 
 import yaml
 
-from t2g_core.data import taxonomy
+from t2g_core.domain import taxonomy
 from t2g_core.errors import InputError
 from t2g_core.text.normalize import stem_phrase
 from t2g_core.text.phrase_match import PhraseMatcher

@@ -9,8 +9,8 @@ import pytest
 from t2g_core.cli import main
 from t2g_core.data.build import build_dataset, build_object, job_rng, plan_jobs
 from t2g_core.data.grasps.scene import hand_kit
-from t2g_core.data.npz_io import load_npz, sha256_files
-from t2g_core.data.schema import SPLITS
+from t2g_core.domain.npz_io import load_npz, sha256_files
+from t2g_core.domain.schema import SPLITS
 from t2g_core.data.shards import load_shard, shard_is_current, shard_path
 from t2g_core.errors import InputError
 

@@ -1,4 +1,4 @@
-"""The built dataset follows the on-disk layout and the 66-d grasp layout of t2g_core.data.schema."""
+"""The built dataset follows the on-disk layout and the 66-d grasp layout of t2g_core.domain.schema."""
 from __future__ import annotations
 
 import numpy as np
@@ -6,8 +6,8 @@ import torch
 import trimesh
 
 from t2g_core.data.grasps.init import BETA_CLIP
-from t2g_core.data.npz_io import load_npz
-from t2g_core.data.schema import GRASP_DIM, NUM_SURFACE_POINTS, SLICES, SPLIT_ARRAYS, SPLITS
+from t2g_core.domain.npz_io import load_npz
+from t2g_core.domain.schema import GRASP_DIM, NUM_SURFACE_POINTS, SLICES, SPLIT_ARRAYS, SPLITS
 from t2g_core.hand.limits import LIMIT_TOLERANCE
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.metrics import fingers_in_contact

@@ -7,8 +7,8 @@ import trimesh
 
 from t2g_core.data.grasps.filters import FilterLimits, finger_mask, judge
 from t2g_core.data.grasps.types import GRASP_TYPES
-from t2g_core.data.npz_io import load_npz
-from t2g_core.data.schema import SLICES
+from t2g_core.domain.npz_io import load_npz
+from t2g_core.domain.schema import SLICES
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.geometry.sampling import sample_surface
 from t2g_core.metrics import ObjectCache, contact_part_labels, penetration_depth_cm

@@ -12,7 +12,7 @@ from t2g_core.data.grasps.optimise import HandState, mano_parameters, pose_world
 from t2g_core.data.grasps.part_shape import part_shape, suitable_types
 from t2g_core.data.grasps.scene import hand_kit
 from t2g_core.data.grasps.synergy import DIP_COUPLING, PARAMS, synergy_to_angles, synergy_vector
-from t2g_core.data.npz_io import load_npz, save_npz
+from t2g_core.domain.npz_io import load_npz, save_npz
 from t2g_core.hand.base import DIGIT_JOINTS
 
 

@@ -6,7 +6,7 @@ import pytest
 
 from t2g_core import InputError
 from t2g_core.data.objects import generate_object, list_categories, object_spec
-from t2g_core.data.taxonomy import CATEGORIES, CATEGORY_BY_KEY
+from t2g_core.domain.taxonomy import CATEGORIES, CATEGORY_BY_KEY
 
 SEEDS = (0, 1, 2, 1_000_003)
 AXIS = {"x": 0, "y": 1, "z": 2}

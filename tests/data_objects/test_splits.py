@@ -2,8 +2,8 @@
 import pytest
 
 from t2g_core import InputError
-from t2g_core.data.splits import SPLIT_SIZE, instance_seeds, split_of_seed, splits_for
-from t2g_core.data.taxonomy import CATEGORIES, seen_categories, unseen_categories
+from t2g_core.domain.splits import SPLIT_SIZE, instance_seeds, split_of_seed, splits_for
+from t2g_core.domain.taxonomy import CATEGORIES, seen_categories, unseen_categories
 
 SEEN_SPLITS = ("train", "val", "test")
 

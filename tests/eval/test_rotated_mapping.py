@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 import torch
 
-from t2g_core.data.schema import SLICES
+from t2g_core.domain.schema import SLICES
 from t2g_core.eval import requests
 from t2g_core.eval.measure import PerGrasp, measure, row_of
 from t2g_core.eval.objects import load_objects

@@ -9,8 +9,8 @@ from torch import nn
 
 from t2g_core.cli import main
 from t2g_core.data.dataset import SplitData
-from t2g_core.data.schema import GRASP_DIM
-from t2g_core.data.taxonomy import CATEGORY_BY_KEY
+from t2g_core.domain.schema import GRASP_DIM
+from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
 from t2g_core.eval.segmentation import CONDITIONS, TARGETS, evaluate_segmentation, first_per_category, mask_iou
 from t2g_core.text.prompt_parse import parse_prompt
 

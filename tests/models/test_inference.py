@@ -4,7 +4,7 @@ import pytest
 import torch
 from scipy.spatial.transform import Rotation
 
-from t2g_core.data.augment import rotate_grasps
+from t2g_core.geometry.views import rotate_grasps
 from t2g_core.errors import InputError
 from t2g_core.hand import load_hand
 from t2g_core.models.inference import generate_grasps, segment_part

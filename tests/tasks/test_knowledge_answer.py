@@ -5,7 +5,7 @@ from importlib.resources import files
 import pytest
 import yaml
 
-from t2g_core.data import taxonomy
+from t2g_core.domain import taxonomy
 from t2g_core.tasks.answer import InvalidAnswer, make_answer, prompt_for
 from t2g_core.tasks.knowledge import build_knowledge, expand, knowledge
 

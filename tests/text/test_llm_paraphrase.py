@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from t2g_core.data import taxonomy
+from t2g_core.domain import taxonomy
 from t2g_core.text.chat import ChatError, extract_json
 from t2g_core.text.llm_paraphrase import is_valid_paraphrase, llm_paraphrases
 from t2g_core.text.paraphrase import paraphrases

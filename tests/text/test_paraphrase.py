@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from t2g_core.data import taxonomy
+from t2g_core.domain import taxonomy
 from t2g_core.errors import InputError
 from t2g_core.text.paraphrase import _bank, paraphrases, sample_prompt, word_split
 from t2g_core.text.prompt_parse import parse_prompt

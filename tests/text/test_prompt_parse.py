@@ -1,7 +1,7 @@
 """parse_prompt: free phrasing to (category, part)."""
 import pytest
 
-from t2g_core.data import taxonomy
+from t2g_core.domain import taxonomy
 from t2g_core.errors import InputError
 from t2g_core.text.prompt_parse import parse_prompt
 

@@ -1,4 +1,4 @@
-"""A tiny synthetic dataset in the layout of ``t2g_core.data.schema`` (built in well under a second).
+"""A tiny synthetic dataset in the layout of ``t2g_core.domain.schema`` (built in well under a second).
 
 Objects are boxes elongated along x whose two halves are two parts of a
 category (x < 0: first part, x >= 0: second part). Each grasp sits near the
@@ -11,7 +11,7 @@ import json
 import numpy as np
 import pytest
 
-from t2g_core.data.npz_io import save_npz, sha256_files
+from t2g_core.domain.npz_io import save_npz, sha256_files
 
 CATEGORIES = (("mug", ("body", "handle")), ("knife", ("blade", "handle")))
 TINY_OVERRIDES = (

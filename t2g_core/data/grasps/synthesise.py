@@ -22,7 +22,7 @@ from t2g_core.data.grasps.optimise import HandState, OptimConfig, mano_parameter
 from t2g_core.data.grasps.part_shape import part_shape, suitable_types
 from t2g_core.data.grasps.scene import HandKit, object_scene
 from t2g_core.data.grasps.types import GRASP_TYPES, GraspType
-from t2g_core.data.schema import GRASP_DIM, SLICES
+from t2g_core.domain.schema import GRASP_DIM, SLICES
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.geometry.sampling import sample_surface
 from t2g_core.metrics import ObjectCache

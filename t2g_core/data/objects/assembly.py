@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from manifold3d import Manifold
 
-from t2g_core.data.taxonomy import CATEGORY_BY_KEY
+from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
 from t2g_core.geometry.part_mesh import PartMesh
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from t2g_core.data.objects import (bottle, flashlight, frying_pan, hammer, knife, ladle, mug, pump_dispenser,
                                    scissors, screwdriver, spatula, wine_glass)
-from t2g_core.data.taxonomy import CATEGORIES
+from t2g_core.domain.taxonomy import CATEGORIES
 from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import re
 
-from t2g_core.data.taxonomy import CATEGORY_BY_KEY, PART_DISPLAY, PART_SYNONYMS
+from t2g_core.domain.taxonomy import CATEGORY_BY_KEY, PART_DISPLAY, PART_SYNONYMS
 
 # Dataset category names (AffordPose classes, OakInk / OakBase folders) -> taxonomy keys.
 CATEGORY_ALIASES: dict[str, str] = {

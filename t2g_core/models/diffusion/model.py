@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import torch
 from torch import nn
 
-from t2g_core.data.schema import GRASP_DIM
+from t2g_core.domain.schema import GRASP_DIM
 from t2g_core.models.blocks import TransformerConfig
 from t2g_core.models.condition import ConditionConfig, ConditionEncoder
 from t2g_core.models.diffusion.denoiser import Denoiser

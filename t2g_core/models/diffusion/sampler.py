@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import torch
 
-from t2g_core.data.schema import GRASP_DIM
+from t2g_core.domain.schema import GRASP_DIM
 from t2g_core.models.blocks import condition_index
 from t2g_core.models.diffusion.model import TextGraspDiff
 from t2g_core.models.diffusion.schedule import DiffusionSchedule

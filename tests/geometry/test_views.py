@@ -3,11 +3,11 @@ import numpy as np
 import pytest
 import torch
 
-from t2g_core.data import augment
+from t2g_core.geometry import views
 
 
 def rodrigues(axis_angle):
-    return augment.Rotation.from_rotvec(axis_angle).as_matrix()
+    return views.Rotation.from_rotvec(axis_angle).as_matrix()
 
 
 def test_rotation_about_the_root_pivot_without_a_hand_model():
@@ -18,8 +18,8 @@ def test_rotation_about_the_root_pivot_without_a_hand_model():
     g[:, 58:61] = rng.normal(scale=0.1, size=(5, 3))
     j0 = rng.normal(scale=0.05, size=(5, 3))
     local = rng.normal(scale=0.05, size=(5, 3))  # a hand point in the rest frame
-    R = augment.random_rotation(rng)
-    out = augment.rotate_grasps(g, R, j0)
+    R = views.random_rotation(rng)
+    out = views.rotate_grasps(g, R, j0)
     for i in range(5):
         before = rodrigues(g[i, :3]) @ (local[i] - j0[i]) + j0[i] + g[i, 58:61]
         after = rodrigues(out[i, :3]) @ (local[i] - j0[i]) + j0[i] + out[i, 58:61]
@@ -41,24 +41,24 @@ def test_rotation_keeps_the_real_hand_on_the_object():
 
         j0 = hand(torch.zeros(4, 48), torch.as_tensor(g[:, 48:58], dtype=torch.float32)).joints[:, 0].double().numpy()
     assert np.abs(j0).max() > 1e-5  # otherwise the pivot would not be tested
-    R = augment.random_rotation(rng)
+    R = views.random_rotation(rng)
     expected = verts(g) @ R.T
-    np.testing.assert_allclose(verts(augment.rotate_grasps(g, R, j0)), expected, atol=2e-5)
+    np.testing.assert_allclose(verts(views.rotate_grasps(g, R, j0)), expected, atol=2e-5)
     wrong = g.copy()
-    wrong[:, :3] = augment.Rotation.from_matrix(R @ np.stack([rodrigues(a) for a in g[:, :3]])).as_rotvec()
+    wrong[:, :3] = views.Rotation.from_matrix(R @ np.stack([rodrigues(a) for a in g[:, :3]])).as_rotvec()
     wrong[:, 58:61] = g[:, 58:61] @ R.T  # the naive formula that ignores the pivot
     assert np.abs(verts(wrong) - expected).max() > 1e-4
 
 
 def test_translation_and_per_grasp_rotations():
     g = np.zeros((2, 66))
-    out = augment.translate_grasps(g, [1.0, 2.0, 3.0])
+    out = views.translate_grasps(g, [1.0, 2.0, 3.0])
     assert out[:, 58:61].tolist() == [[1, 2, 3]] * 2 and g[:, 58:61].sum() == 0
     rng = np.random.default_rng(2)
-    rots = augment.random_rotations(2, rng)
-    both = augment.rotate_grasps(g + 0.1, rots, np.zeros(3))
+    rots = views.random_rotations(2, rng)
+    both = views.rotate_grasps(g + 0.1, rots, np.zeros(3))
     for i in range(2):
-        np.testing.assert_allclose(both[i], augment.rotate_grasps(g[i : i + 1] + 0.1, rots[i], np.zeros(3))[0])
+        np.testing.assert_allclose(both[i], views.rotate_grasps(g[i : i + 1] + 0.1, rots[i], np.zeros(3))[0])
 
 
 def test_hidden_point_removal_keeps_the_near_side_of_a_sphere():
@@ -66,7 +66,7 @@ def test_hidden_point_removal_keeps_the_near_side_of_a_sphere():
     pts = rng.normal(size=(2000, 3))
     pts /= np.linalg.norm(pts, axis=1, keepdims=True)
     view = np.array([0.0, 0.0, 5.0])
-    vis = augment.hidden_point_removal(pts, view)
+    vis = views.hidden_point_removal(pts, view)
     assert 0.2 * len(pts) < len(vis) < 0.6 * len(pts)
     assert (pts[vis, 2] > 0.05).all()  # nothing beyond the horizon (z = 0.2 from this distance)
     assert (np.diff(vis) > 0).all()
@@ -74,11 +74,11 @@ def test_hidden_point_removal_keeps_the_near_side_of_a_sphere():
 
 def test_resample_indices_covers_small_sets_and_subsamples_large_ones():
     rng = np.random.default_rng(4)
-    small = augment.resample_indices(10, 25, rng)
+    small = views.resample_indices(10, 25, rng)
     assert len(small) == 25 and set(small) == set(range(10))
-    big = augment.resample_indices(100, 30, rng)
+    big = views.resample_indices(100, 30, rng)
     assert len(set(big)) == 30
     with pytest.raises(ValueError):
-        augment.resample_indices(0, 5, rng)
-    v = augment.random_viewpoint(np.zeros((4, 3)), rng, distance=(1.0, 1.0))
+        views.resample_indices(0, 5, rng)
+    v = views.random_viewpoint(np.zeros((4, 3)), rng, distance=(1.0, 1.0))
     assert abs(np.linalg.norm(v) - 1.0) < 1e-9

@@ -13,8 +13,8 @@ train, val and test only; unseen categories (spatula, ladle) only in
 """
 from __future__ import annotations
 
-from t2g_core.data.schema import SPLITS
-from t2g_core.data.taxonomy import CATEGORY_BY_KEY
+from t2g_core.domain.schema import SPLITS
+from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
 from t2g_core.errors import InputError
 
 SPLIT_SIZE = 1_000_000

@@ -1,7 +1,7 @@
-"""Training augmentations as pure numpy functions: SO(3) rotation of an object with its grasps,
+"""Scene transforms and views as pure numpy functions: SO(3) rotation of an object with its grasps,
 single-view partial clouds, resampling to a fixed point count.
 
-Units: metres. A grasp is the 66-d vector of ``t2g_core.data.schema``. Its
+Units: metres. A grasp is the 66-d vector of ``t2g_core.domain.schema``. Its
 ``transl`` is the hand model's translation parameter: MANO (smplx) rotates
 the hand about its root joint j0 (which depends on the betas), then adds
 ``transl``. Rotating the whole hand-object scene by R about the frame origin
@@ -13,7 +13,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
-from t2g_core.data.schema import SLICES
+from t2g_core.domain.schema import SLICES
 
 GLOBAL_ORIENT = slice(0, 3)
 
