@@ -20,7 +20,7 @@ demo: install
 	$(BIN)/t2g-ros-demo
 
 test: install
-	$(BIN)/python -m pytest -q -p no:cacheprovider
+	$(BIN)/python -m pytest -q -p no:cacheprovider -p no:randomly
 
 test-slow: install
 	$(BIN)/python -m pytest -q -p no:cacheprovider -m slow
