@@ -1,21 +1,38 @@
 """sensor_msgs/PointCloud2 <-> numpy, with the API of ``sensor_msgs_py.point_cloud2``.
 
 The ROS wheels that install here do not ship ``sensor_msgs_py``, so this module
-offers its functions with the same names, arguments and results
+offers its functions with the same names, arguments, defaults and results
 (``read_points``, ``read_points_numpy``, ``read_points_list``, ``create_cloud``,
 ``create_cloud_xyz32``, ``dtype_from_fields``, ``DUMMY_FIELD_PREFIX``,
-``_DATATYPES``), with these differences:
+``_DATATYPES``), as in ROS 2 Jazzy, including ``create_cloud(header, fields,
+points, point_step=None)``, which takes the point step of a padded structured
+array from its itemsize.
+
+Where the reference asserts, the error raised here is a
+:class:`CloudAssertionError`: both an ``AssertionError`` (so code written for
+sensor_msgs_py keeps working) and a :class:`t2g_core.InputError` (a
+``ValueError``) with a message that says what to change. ``uvs`` out of range
+raise :class:`CloudIndexError` (also an ``IndexError``) and an unknown
+PointField datatype :class:`CloudKeyError` (also a ``KeyError``), as numpy and
+the reference's lookup do. Other bad input raises ``InputError``.
+
+Deliberate differences, each where the reference fails or misreads:
 
 - ``row_step`` padding between rows is honoured (the reference ignores it).
 - A cloud in the foreign byte order is returned as a byte-swapped copy; the
-  message is never modified (the reference swaps ``cloud.data`` in place).
-- Bad input raises :class:`t2g_core.InputError` (a ``ValueError``) naming the
-  problem, where the reference asserts or fails inside numpy.
+  message is never modified (the reference swaps ``cloud.data`` in place, so a
+  second read returns garbage).
+- Sizes are checked: ``data`` shorter or longer than height, width, point_step
+  and row_step say raises ``InputError`` (the reference raises ``TypeError``
+  when too short and ignores extra bytes).
 - Any object with the PointCloud2 attributes is accepted (e.g. a message
   deserialised by rosbags), not only ``sensor_msgs.msg.PointCloud2``.
 - ``read_points_list`` defaults to all (sub)field names, so count > 1 and
-  unnamed fields work, and gives Python numbers rather than numpy scalars.
-- ``create_cloud`` takes an optional ``point_step``, as newer sensor_msgs_py does.
+  unnamed fields work (the reference asserts), renames field names that are
+  not Python identifiers, and gives Python numbers rather than numpy scalars.
+- ``read_points_numpy`` checks the datatypes of the fields it reads (the
+  reference checks the named PointFields before expanding count > 1).
+- ``create_cloud`` also takes non-contiguous arrays and generators of fields.
 
 Like the reference, an organised cloud reshaped by ``read_points`` has shape
 ``(width, height)`` and ``create_cloud`` reads a 2-D array as
@@ -40,6 +57,9 @@ from std_msgs.msg import Header
 from t2g_core.errors import InputError
 
 __all__ = [
+    "CloudAssertionError",
+    "CloudIndexError",
+    "CloudKeyError",
     "DATATYPES",
     "DUMMY_FIELD_PREFIX",
     "create_cloud",
@@ -68,6 +88,22 @@ _DATATYPES = DATATYPES
 #: Prefix of the name given to a field whose name is empty: ``unnamed_field_<index>``.
 DUMMY_FIELD_PREFIX = "unnamed_field"
 
+
+
+class CloudAssertionError(InputError, AssertionError):
+    """Bad cloud, fields or points where ``sensor_msgs_py.point_cloud2`` raises ``AssertionError``."""
+
+
+class CloudIndexError(InputError, IndexError):
+    """``uvs`` index out of range (the reference raises numpy's ``IndexError``)."""
+
+
+class CloudKeyError(InputError, KeyError):
+    """Unknown PointField datatype (the reference raises ``KeyError``)."""
+
+    __str__ = InputError.__str__  # KeyError would print the message as a quoted repr
+
+
 _CLOUD_ATTRS = ("fields", "height", "width", "point_step", "row_step", "data", "is_bigendian", "is_dense")
 
 
@@ -77,6 +113,9 @@ def dtype_from_fields(fields: Iterable[PointField], point_step: int | None = Non
     A field with ``count > 1`` becomes ``name_0 .. name_{count-1}``; an empty
     name becomes ``unnamed_field_<index>``. ``point_step`` (bytes) sets the
     itemsize; by default it is the end of the last field.
+
+    :raises CloudKeyError: an unknown datatype.
+    :raises CloudAssertionError: a count below 1 or a (sub)field name twice.
     """
     names: list[str] = []
     formats: list[str] = []
@@ -84,17 +123,21 @@ def dtype_from_fields(fields: Iterable[PointField], point_step: int | None = Non
     for i, field in enumerate(fields):
         datatype = DATATYPES.get(int(field.datatype))
         if datatype is None:
-            raise InputError(
+            raise CloudKeyError(
                 f"PointField {field.name!r} has datatype {field.datatype}; "
                 f"expected one of INT8=1 .. FLOAT64=8"
             )
         if int(field.count) < 1:
-            raise InputError(f"PointField {field.name!r} has count {field.count}; it must be at least 1")
+            raise CloudAssertionError(
+                f"PointField {field.name!r} has count {field.count}; it must be at least 1"
+            )
         name = field.name or f"{DUMMY_FIELD_PREFIX}_{i}"
         for k in range(int(field.count)):
             sub = f"{name}_{k}" if field.count > 1 else name
             if sub in names:
-                raise InputError(f"PointCloud2 has the field name {sub!r} twice; field names must be unique")
+                raise CloudAssertionError(
+                    f"PointCloud2 has the field name {sub!r} twice; field names must be unique"
+                )
             names.append(sub)
             formats.append(datatype.str)
             offsets.append(int(field.offset) + k * datatype.itemsize)
@@ -114,7 +157,7 @@ def _layout(cloud: Any) -> tuple[np.dtype, np.ndarray, int, int, int]:
     """
     missing = [a for a in _CLOUD_ATTRS if not hasattr(cloud, a)]
     if missing:
-        raise InputError(
+        raise CloudAssertionError(
             f"expected a sensor_msgs/msg/PointCloud2, got {type(cloud).__name__} without {', '.join(missing)}"
         )
     height, width = int(cloud.height), int(cloud.width)
@@ -174,13 +217,17 @@ def read_points(
         ``height > 1`` (the reference's convention).
     :return: a view of ``cloud.data`` when the byte order is native and rows are
         not padded, else a copy; values in the cloud's units.
+    :raises CloudAssertionError: not a cloud, or an unknown field name.
+    :raises CloudIndexError: ``uvs`` out of range.
     """
     points = _points_view(cloud)
     if field_names is not None:
         field_names = list(field_names)
         unknown = [f for f in field_names if f not in points.dtype.names]
         if unknown:
-            raise InputError(f"PointCloud2 has no field {unknown}; its fields are {list(points.dtype.names)}")
+            raise CloudAssertionError(
+                f"PointCloud2 has no field {unknown}; its fields are {list(points.dtype.names)}"
+            )
         points = points[field_names]
     if not points.dtype.isnative:
         points = points.astype(points.dtype.newbyteorder("="))
@@ -193,7 +240,7 @@ def read_points(
     if uvs is not None:
         index = uvs if isinstance(uvs, np.ndarray) else np.fromiter(uvs, int)
         if index.dtype != bool and index.size and (index.max() >= len(points) or index.min() < -len(points)):
-            raise InputError(f"uvs index out of range for a cloud of {len(points)} points")
+            raise CloudIndexError(f"uvs index out of range for a cloud of {len(points)} points")
         points = points[index]
     if reshape_organized_cloud and cloud.height > 1:
         if points.size != cloud.width * cloud.height:
@@ -219,7 +266,7 @@ def read_points_numpy(
     points = read_points(cloud, field_names, skip_nans, uvs, reshape_organized_cloud)
     kinds = {points.dtype[name] for name in points.dtype.names}
     if len(kinds) > 1:
-        raise InputError(
+        raise CloudAssertionError(
             f"fields {list(points.dtype.names)} have different datatypes {sorted(map(str, kinds))}; "
             "use read_points() or pass field_names of one datatype"
         )
@@ -251,13 +298,21 @@ def create_cloud(
         ``(N, F)`` or ``(W, H, F)`` when all fields share one datatype, or an
         iterable of per-point tuples in field order. A 2-D structured array
         ``(W, H)`` makes an organised cloud of width W and height H.
-    :param point_step: bytes per point; default the end of the last field.
+    :param point_step: bytes per point; default a structured array's itemsize
+        (so padded arrays keep their padding), else the end of the last field.
+    :raises CloudAssertionError: dtype and fields disagree, mixed datatypes in
+        an unstructured array, or more than 2 dimensions of points.
     """
     fields = list(fields)
+    structured = isinstance(points, np.ndarray) and points.dtype.names is not None
+    if point_step is None and structured:
+        point_step = points.dtype.itemsize
     dtype = dtype_from_fields(fields, point_step)
     points = _structured(points, fields, dtype)
     if points.ndim > 2:
-        raise InputError(f"points have {points.ndim} dimensions; an organised cloud has at most 2 (width, height)")
+        raise CloudAssertionError(
+            f"points have {points.ndim} dimensions; an organised cloud has at most 2 (width, height)"
+        )
     width = points.shape[0] if points.ndim else 1
     height = points.shape[1] if points.ndim == 2 else 1
     data = array.array("B")
@@ -281,13 +336,13 @@ def _structured(points: Iterable, fields: list[PointField], dtype: np.dtype) -> 
     """``points`` as a structured array of ``dtype`` (see :func:`create_cloud`)."""
     if isinstance(points, np.ndarray) and points.dtype.names is not None:
         if points.dtype != dtype:
-            raise InputError(
+            raise CloudAssertionError(
                 f"the structured array's dtype {points.dtype} does not match the PointFields' {dtype}; "
-                "check field order, names, types and offsets"
+                "check field order, names, types, offsets and point_step"
             )
         return points
     if isinstance(points, np.ndarray) and len({int(f.datatype) for f in fields}) > 1:
-        raise InputError(
+        raise CloudAssertionError(
             "all fields need the same datatype for an unstructured array; pass a structured array for mixed datatypes"
         )
     try:
