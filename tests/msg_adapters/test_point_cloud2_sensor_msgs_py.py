@@ -29,6 +29,7 @@ def _f(name, offset, datatype=PointField.FLOAT32, count=1):
 
 
 XYZ_FIELDS = [_f("x", 0), _f("y", 4), _f("z", 8)]
+XYZ_DTYPE = np.dtype([("x", "f4"), ("y", "f4"), ("z", "f4")])
 MIXED = np.array([tuple(r) for r in XYZ], dtype=[("a", np.float32), ("b", np.float64), ("c", np.uint8)])
 MIXED_FIELDS = [_f("a", 0), _f("b", 4, PointField.FLOAT64), _f("c", 12, PointField.UINT8)]
 
@@ -49,6 +50,7 @@ def _message(fields, data: bytes, *, width, height=1, point_step, frame_id="fram
 
 
 PCD = _message(XYZ_FIELDS, XYZ.tobytes(), width=6, point_step=12)
+MIXED_CLOUD = _message(MIXED_FIELDS, MIXED.tobytes(), width=6, point_step=MIXED.dtype.itemsize)
 
 
 @pytest.mark.parametrize(
@@ -108,7 +110,7 @@ def test_create_cloud_organised_and_count_fields():
 
 def test_create_cloud_mixed_datatypes_and_read_back():
     cloud = pc2.create_cloud(Header(frame_id="frame"), MIXED_FIELDS, MIXED)
-    assert cloud == _message(MIXED_FIELDS, MIXED.tobytes(), width=6, point_step=MIXED.dtype.itemsize)
+    assert cloud == MIXED_CLOUD
     points = pc2.read_points(cloud)
     assert points.dtype == MIXED.dtype
     for name in MIXED.dtype.names:
@@ -166,13 +168,12 @@ def _raises(kinds, call, match):
         (lambda: pc2.read_points("not a cloud"), "expected a sensor_msgs/msg/PointCloud2"),
         (lambda: pc2.read_points_list(object()), "expected a sensor_msgs/msg/PointCloud2"),
         (lambda: pc2.read_points(PCD, field_names=["x", "intensity"]), "no field ['intensity']"),
-        (lambda: pc2.read_points_numpy(_message(MIXED_FIELDS, MIXED.tobytes(), width=6, point_step=MIXED.dtype.itemsize)),
-         "different datatypes"),
+        (lambda: pc2.read_points_numpy(MIXED_CLOUD), "different datatypes"),
         (lambda: pc2.dtype_from_fields([_f("x", 0, count=0)]), "count 0"),
         (lambda: pc2.dtype_from_fields([_f("x", 0), _f("x", 4)]), "'x' twice"),
         (lambda: pc2.create_cloud(Header(), MIXED_FIELDS, np.zeros((2, 3), np.float32)), "same datatype"),
         (lambda: pc2.create_cloud(Header(), XYZ_FIELDS, MIXED), "does not match"),
-        (lambda: pc2.create_cloud(Header(), XYZ_FIELDS, np.zeros((2, 2, 2), pc2.dtype_from_fields(XYZ_FIELDS))),
+        (lambda: pc2.create_cloud(Header(), XYZ_FIELDS, np.zeros((2, 2, 2), XYZ_DTYPE)),
          "at most 2"),
         (lambda: pc2.create_cloud_xyz32(Header(), np.zeros((2, 2, 2, 3), np.float32)), "at most 2"),
     ],
@@ -195,6 +196,5 @@ def test_code_written_for_sensor_msgs_py_catches_assertion_error():
         except AssertionError:
             return pc2.read_points(cloud)
 
-    mixed = _message(MIXED_FIELDS, MIXED.tobytes(), width=6, point_step=MIXED.dtype.itemsize)
-    assert legacy_reader(mixed).dtype == MIXED.dtype
+    assert legacy_reader(MIXED_CLOUD).dtype == MIXED.dtype
     assert legacy_reader(PCD).shape == (6, 3)
