@@ -15,6 +15,7 @@ class PartMesh:
     face_labels: (F,) int64 index into ``part_names`` or None when unlabelled.
     part_names: part keys (``t2g_core.domain.taxonomy``), one per label index.
     category: category key or None.
+    family: the design within the category (``t2g_core.data.objects``) or None.
     """
 
     vertices: np.ndarray
@@ -22,6 +23,7 @@ class PartMesh:
     face_labels: np.ndarray | None = None
     part_names: tuple[str, ...] = ()
     category: str | None = None
+    family: str | None = None
 
     def to_trimesh(self):
         """The mesh as a ``trimesh.Trimesh`` (no processing, so faces keep their order)."""

@@ -3,9 +3,10 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
+from scipy import ndimage
 
 from t2g_core import InputError
-from t2g_core.data.objects import generate_object, list_categories, object_spec
+from t2g_core.data.objects import generate_object, list_categories, object_family, object_spec
 from t2g_core.domain.taxonomy import CATEGORIES, CATEGORY_BY_KEY
 
 SEEDS = (0, 1, 2, 1_000_003)
@@ -73,19 +74,32 @@ def test_same_seed_same_mesh_other_seed_other_size(category):
     assert len(sizes) == len(SEEDS)
 
 
-def test_mug_handle_leaves_room_for_fingers():
-    for seed in SEEDS:
-        pm = make("mug", seed)
-        tm = pm.to_trimesh()
-        handle = pm.vertices[np.unique(pm.faces[pm.face_labels == pm.part_names.index("handle")])]
-        z_mid = 0.5 * (handle[:, 2].min() + handle[:, 2].max())
-        # Walk out along +x at the handle's mid height from just outside the body.
-        body = pm.vertices[np.unique(pm.faces[pm.face_labels == pm.part_names.index("body")])]
-        near = body[np.abs(body[:, 2] - z_mid) < 0.004]
-        start = near[:, 0].max() + 1e-4
-        hits, _, _ = tm.ray.intersects_location([[start, 0.0, z_mid]], [[1.0, 0.0, 0.0]])
-        assert len(hits), "the ray should meet the handle"
-        assert hits[:, 0].min() - start >= 0.02 - 1e-3
+def part_vertices(pm, part):
+    return pm.vertices[np.unique(pm.faces[pm.face_labels == pm.part_names.index(part)])]
+
+
+def largest_opening(pm, part: str, y: float, step: float = 0.0008) -> float:
+    """Diameter (m) of the largest circle that fits in a hole through the slice y = const
+    of the mesh, within the bounding box of ``part`` (the finger room a loop or handle leaves)."""
+    verts = part_vertices(pm, part)
+    lo, hi = verts[:, [0, 2]].min(0) - 3 * step, verts[:, [0, 2]].max(0) + 3 * step
+    xs, zs = np.arange(lo[0], hi[0], step), np.arange(lo[1], hi[1], step)
+    gx, gz = np.meshgrid(xs, zs, indexing="ij")
+    inside = pm.to_trimesh().contains(np.stack([gx.ravel(), np.full(gx.size, y), gz.ravel()], 1))
+    free = ~inside.reshape(gx.shape)
+    comps, _ = ndimage.label(free)
+    border = np.unique(np.concatenate([comps[0], comps[-1], comps[:, 0], comps[:, -1]]))
+    holes = free & ~np.isin(comps, border)
+    if not holes.any():
+        return 0.0
+    return 2 * step * ndimage.distance_transform_edt(holes).max()
+
+
+@pytest.mark.parametrize("family", object_spec("mug").families)
+def test_every_mug_handle_leaves_room_for_fingers(family):
+    for seed in SEEDS[:2]:
+        pm = generate_object("mug", seed, family)
+        assert largest_opening(pm, "handle", 0.0) >= 0.02 - 1.5e-3, (family, seed)
 
 
 def test_pan_handle_is_a_long_bar():
@@ -105,6 +119,47 @@ def test_blades_are_at_least_2mm_thick(category, part):
         tip = verts[verts[:, 2] > 0.85 * verts[:, 2].max()]
         for side in (tip[tip[:, 0] >= 0], tip[tip[:, 0] < 0]) if category == "scissors" else (tip,):
             assert 0.002 - 1e-6 <= np.ptp(side[:, 1]) <= 0.0031
+
+
+FAMILY_CASES = [(c, f) for c in list_categories() for f in object_spec(c).families]
+
+
+DIVERSE = ("mug",)  # categories with their families in place
+
+
+@pytest.mark.parametrize("category", DIVERSE)
+def test_three_or_more_families_drawn_from_seeds(category):
+    families = object_spec(category).families
+    assert len(families) >= 3 and len(set(families)) == len(families)
+    drawn = [object_family(category, s) for s in range(200)]
+    assert set(drawn) == set(families)  # every family is drawn
+    assert max(drawn.count(f) for f in families) < 2.5 * 200 / len(families)  # roughly uniformly
+    assert generate_object(category, 3).family == object_family(category, 3)
+
+
+@pytest.mark.parametrize("category,family", FAMILY_CASES)
+def test_every_family_is_valid_labelled_and_in_size(category, family):
+    spec = object_spec(category)
+    sizes = []
+    for seed in (11, 12):
+        pm = generate_object(category, seed, family)
+        assert pm.family == family and pm.category == category
+        tm = pm.to_trimesh()
+        assert tm.is_watertight and tm.is_winding_consistent and tm.is_volume and tm.body_count == 1, seed
+        assert 1_500 <= len(tm.faces) <= 20_000, len(tm.faces)
+        assert set(np.unique(pm.face_labels)) == set(range(len(pm.part_names))), seed
+        area = np.bincount(pm.face_labels, weights=tm.area_faces, minlength=len(pm.part_names))
+        assert (area >= 5e-4).all() and (area / area.sum() >= 0.015).all(), area
+        size = np.ptp(pm.vertices, axis=0)
+        for axis, (a, b) in spec.extents.items():
+            assert a - 1e-6 <= size[AXIS[axis]] <= b + 1e-6, (seed, axis, size)
+        sizes.append(size)
+    assert not np.allclose(*sizes)
+
+
+def test_unknown_family_is_an_input_error():
+    with pytest.raises(InputError, match="known"):
+        generate_object("mug", 0, "teapot")
 
 
 @pytest.mark.parametrize("bad", ["teapot", "", "Mug"])

@@ -13,6 +13,7 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import flatten_y, pchip, radial_ribs, revolve
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"z": (0.15, 0.30), "x": (0.055, 0.095)}  # height; body diameter
 
 
@@ -44,7 +45,7 @@ def body_profile(rng: np.random.Generator, height: float, radius: float, neck_r:
     return prof
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random bottle (metres, frame above)."""
     height = rng.uniform(*EXTENTS["z"])
     size = (height - EXTENTS["z"][0]) / (EXTENTS["z"][1] - EXTENTS["z"][0])

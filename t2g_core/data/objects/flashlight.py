@@ -13,10 +13,11 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import pchip, radial_ribs, revolve
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"z": (0.12, 0.25)}  # overall length
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random flashlight (metres, frame above)."""
     total = rng.uniform(*EXTENTS["z"])
     body_r = rng.uniform(0.011, 0.019)

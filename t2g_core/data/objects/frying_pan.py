@@ -14,6 +14,7 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import ellipse, hollow_revolve, rounded_rect, sweep
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"y": (0.18, 0.28), "x": (0.33, 0.50)}  # rim diameter; rim diameter + handle reach
 
 
@@ -30,7 +31,7 @@ def pan_profile(rng: np.random.Generator, radius: float, depth: float) -> np.nda
     return prof
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random frying pan (metres, frame above)."""
     radius = rng.uniform(*EXTENTS["y"]) / 2
     depth = rng.uniform(0.03, 0.06)

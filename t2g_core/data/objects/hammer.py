@@ -14,6 +14,7 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import arc_path, extrude_xz, pchip, revolve, rounded_rect, sweep
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"z": (0.25, 0.35)}  # overall length
 
 
@@ -59,7 +60,7 @@ def steel_head(rng: np.random.Generator, kind: str, top: float, head_len: float)
     return head + claw - slot, height
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random hammer (metres, frame above)."""
     total = rng.uniform(*EXTENTS["z"])
     kind = rng.choice(["claw", "ball_peen", "club", "mallet"])

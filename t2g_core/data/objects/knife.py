@@ -15,6 +15,7 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import extrude_xz, pchip, revolve
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"z": (0.18, 0.33)}  # overall length
 
 # style -> (tip height as a share of blade height from the edge, where the spine starts to drop,
@@ -61,7 +62,7 @@ def handle_solid(rng: np.random.Generator, length: float, width: float, thick: f
     return revolve(prof).scale((width / 2, thick / 2, 1.0))
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random knife (metres, frame above)."""
     total = rng.uniform(*EXTENTS["z"])
     handle_len = rng.uniform(0.085, min(0.13, 0.5 * total))

@@ -15,6 +15,7 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import hollow_revolve, rounded_rect, sweep
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"z": (0.25, 0.33)}  # overall height
 
 
@@ -25,7 +26,7 @@ def bowl_profile(radius: float, depth: float, flat: float) -> np.ndarray:
     return np.stack([depth * z, radius * np.sin(a)], axis=1)
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random ladle (metres, frame above)."""
     total = rng.uniform(*EXTENTS["z"])
     radius = rng.uniform(0.035, 0.05)

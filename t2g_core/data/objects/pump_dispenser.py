@@ -13,6 +13,7 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import ellipse, flatten_y, pchip, radial_ribs, revolve, rounded_rect, sweep
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"z": (0.15, 0.22)}  # overall height
 
 
@@ -59,7 +60,7 @@ def pump_head(rng: np.random.Generator, z0: float, top: float, neck_r: float) ->
     return collar + stem + actuator + spout
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random pump dispenser (metres, frame above)."""
     total = rng.uniform(*EXTENTS["z"])
     radius = rng.uniform(0.03, 0.045)

@@ -16,6 +16,7 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import ccw, ellipse, extrude_xz
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"z": (0.13, 0.21)}  # overall length
 
 
@@ -49,7 +50,7 @@ def handle_section(rng: np.random.Generator, finger: bool, pivot_to_loop: float,
     return loop.translate(centre) + shank
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random pair of scissors (metres, frame above)."""
     total = rng.uniform(*EXTENTS["z"])
     opening = rng.uniform(3.0, 12.0)  # degrees each half turns from closed

@@ -12,10 +12,11 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import pchip, radial_ribs, revolve
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"z": (0.15, 0.25)}  # overall length
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random screwdriver (metres, frame above)."""
     total = rng.uniform(*EXTENTS["z"])
     handle_len = rng.uniform(0.085, min(0.12, total - 0.05))

@@ -145,6 +145,37 @@ def spline_path(knots: np.ndarray, n: int = 72) -> np.ndarray:
     return CubicSpline(chord, knots, axis=0)(np.linspace(0.0, chord[-1], n))
 
 
+def rounded_polyline(corners_xz: np.ndarray, radius: float | np.ndarray, n_arc: int = 10) -> np.ndarray:
+    """(P, 3) path in the x-z plane (y = 0) along the polyline ``corners_xz`` (K, 2), metres,
+    each interior corner replaced by a circular arc of ``radius`` (one, or K - 2 values) tangent to both legs.
+
+    Legs must be longer than the arcs' tangent lengths (``radius / tan(half the turn)``).
+    """
+    c = np.asarray(corners_xz, dtype=np.float64)
+    radii = np.broadcast_to(np.asarray(radius, dtype=np.float64), (len(c) - 2,))
+    points = [c[:1]]
+    for a, b, d, radius in zip(c[:-2], c[1:-1], c[2:], radii):
+        u, v = (a - b) / np.linalg.norm(a - b), (d - b) / np.linalg.norm(d - b)
+        half = 0.5 * np.arccos(np.clip(u @ v, -1.0, 1.0))  # half the angle between the legs
+        p, q = b + u * radius / np.tan(half), b + v * radius / np.tan(half)
+        centre = b + (u + v) / np.linalg.norm(u + v) * radius / np.sin(half)
+        a0, a1 = (np.arctan2(*(w - centre)[::-1]) for w in (p, q))
+        a1 = a0 + (a1 - a0 + np.pi) % (2 * np.pi) - np.pi  # the short way round
+        t = np.linspace(a0, a1, n_arc)
+        points.append(centre + radius * np.stack([np.cos(t), np.sin(t)], axis=1))
+    points.append(c[-1:])
+    xz = np.concatenate(points)
+    return np.stack([xz[:, 0], np.zeros(len(xz)), xz[:, 1]], axis=1)
+
+
+def ring_xz(centre_xz: tuple[float, float], radius: float, section: CrossSection,
+            segments: int = SEGMENTS) -> Manifold:
+    """A closed ring (torus) lying in the x-z plane: ``section`` (in-plane, along y) swept
+    round a circle of ``radius`` about ``centre_xz`` (metres)."""
+    ring = Manifold.revolve(section.translate((radius, 0.0)), segments)  # about z, in the x-y plane
+    return ring.rotate((90.0, 0.0, 0.0)).translate((centre_xz[0], 0.0, centre_xz[1]))
+
+
 def arc_path(centre_xz: tuple[float, float], radius: float, start_deg: float, end_deg: float,
              n: int = 48) -> np.ndarray:
     """(n, 3) points of a circular arc in the x-z plane (y = 0); angles from +x towards +z."""

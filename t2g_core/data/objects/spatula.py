@@ -14,6 +14,7 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import ccw, ellipse, extrude_xz, rounded_rect, spline_path, sweep
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"z": (0.25, 0.33)}  # overall length
 
 
@@ -39,7 +40,7 @@ def head_outline(rng: np.random.Generator, width: float, length: float) -> Cross
     return plate
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random spatula (metres, frame above)."""
     total = rng.uniform(EXTENTS["z"][0] + 0.004, EXTENTS["z"][1])  # rounded tip corners end up to 4 mm lower
     tilt = np.radians(rng.uniform(8.0, 25.0))

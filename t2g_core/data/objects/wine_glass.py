@@ -13,6 +13,7 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import hollow_revolve, pchip, revolve
 from t2g_core.geometry.part_mesh import PartMesh
 
+FAMILIES = ("classic",)
 EXTENTS = {"z": (0.15, 0.22)}  # overall height
 
 # shape -> ranges of (rim radius, widest radius, height of the widest point as a share of the bowl,
@@ -40,7 +41,7 @@ def bowl_profile(z0: float, height: float, rim: float, widest: float, at: float,
     return prof
 
 
-def generate(rng: np.random.Generator) -> PartMesh:
+def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random wine glass (metres, frame above)."""
     total = rng.uniform(*EXTENTS["z"])
     foot_r = rng.uniform(0.03, 0.042)
