@@ -1,10 +1,4 @@
-"""Thin shim so colcon (ament_python) builds the package; metadata is in pyproject.toml."""
+"""colcon's ament_python build runs setup.py; the package metadata is in setup.cfg."""
 from setuptools import setup
 
-setup(
-    data_files=[
-        ("share/ament_index/resource_index/packages", ["resource/text2grasp_ros"]),
-        ("share/text2grasp_ros", ["package.xml"]),
-        ("share/text2grasp_ros/launch", ["launch/text2grasp.launch.py"]),
-    ],
-)
+setup()
