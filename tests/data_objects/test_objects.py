@@ -124,7 +124,7 @@ def test_blades_are_at_least_2mm_thick(category, part):
 FAMILY_CASES = [(c, f) for c in list_categories() for f in object_spec(c).families]
 
 
-DIVERSE = ("mug", "bottle")  # categories with their families in place
+DIVERSE = ("mug", "bottle", "knife")  # categories with their families in place
 
 
 @pytest.mark.parametrize("category", DIVERSE)
