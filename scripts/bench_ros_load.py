@@ -39,17 +39,18 @@ import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import QoSProfile
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Header, String
 from tqdm import tqdm
 
 from msg_adapters.point_cloud2 import create_cloud_xyz32
+from t2g_ros import qos
 
 ROOT = Path(__file__).resolve().parents[1]
-RELIABLE = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# The node's reliable profile with a deeper history: 5 Hz prompts and statuses must not be dropped here.
+RELIABLE = QoSProfile(depth=100, reliability=qos.RELIABLE.reliability)
 TARGETS = {"rss_growth_mb": 50.0, "max_callback_delay_ms": 50.0, "overhead_p50_s": 0.100}
 
 
@@ -95,12 +96,12 @@ class Client:
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node("t2g_bench_client", context=self.context)
-        self.clouds = self.node.create_publisher(PointCloud2, "object_cloud", qos_profile_sensor_data)
+        self.clouds = self.node.create_publisher(PointCloud2, "object_cloud", qos.SENSOR_DATA)
         self.prompts = self.node.create_publisher(String, "grasp_prompt", RELIABLE)
         self.lock = threading.Lock()
         self.results: dict[str, tuple[float, dict]] = {}
         self.delays_ms: list[float] = []  # max_callback_delay_ms of each status
-        self.node.create_subscription(String, "grasps/result", self._on_result, LATCHED)
+        self.node.create_subscription(String, "grasps/result", self._on_result, qos.LATCHED)
         self.node.create_subscription(DiagnosticArray, "grasps/status", self._on_status, RELIABLE)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)

@@ -107,15 +107,18 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
     p.add_argument("bag", metavar="BAG", help="input bag folder (rosbag2, mcap or sqlite3)")
     p.add_argument("--out", required=True, metavar="BAG2", help="bag folder to create (must not exist)")
     p.add_argument("--storage", choices=("mcap", "sqlite3"), default="mcap")
-    p.add_argument("--num", type=int, default=20, help="grasps per prompt")
-    p.add_argument("--seed", type=int, default=0)
+    # Request settings: the grasp node's parameters of these names; unset, the node's defaults (seed 0).
+    p.add_argument("--num", type=int, help="grasps per prompt (num_grasps)")
+    p.add_argument("--seed", type=int, help="random seed of each prompt (-1: a new one each time; default 0)")
     p.add_argument("--cloud-topic", default="/object_cloud")
     p.add_argument("--prompt-topic", default="/grasp_prompt")
     p.add_argument("--namespace", default="", help="namespace of the output topics (default: none)")
-    p.add_argument("--max-cloud-age", type=float, default=1.0, metavar="S")
-    p.add_argument("--cloud-wait-timeout", type=float, default=5.0, metavar="S")
-    p.add_argument("--diffusion-steps", type=int, default=None)
-    p.add_argument("--opt-iterations", type=int, default=None)
+    p.add_argument("--max-cloud-age", type=float, metavar="S", help="max_cloud_age_s")
+    p.add_argument("--cloud-wait-timeout", type=float, metavar="S", help="cloud_wait_timeout_s")
+    p.add_argument("--diffusion-steps", type=int)
+    p.add_argument("--opt-iterations", type=int)
+    p.add_argument("--candidates-per-grasp", type=int)
+    p.add_argument("--max-points", type=int, help="clouds with more points are refused")
     p.add_argument("--checkpoints", help="model folder (default: the shipped models)")
     p.add_argument("--json", metavar="PATH", help="write a summary JSON object ('-' = stdout)")
 
@@ -128,6 +131,7 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             cloud_topic=args.cloud_topic, prompt_topic=args.prompt_topic, namespace=args.namespace,
             max_cloud_age_s=args.max_cloud_age, cloud_wait_timeout_s=args.cloud_wait_timeout, storage=args.storage,
             diffusion_steps=args.diffusion_steps, opt_iterations=args.opt_iterations,
+            candidates_per_grasp=args.candidates_per_grasp, max_points=args.max_points,
         )
         print(f"t2g bag run: {summary.requests} prompts ({summary.ok} ok, {summary.failed} failed)", file=sys.stderr)
         return _report(summary, args.json)

@@ -3,41 +3,35 @@
 Reads ``object_cloud`` (PointCloud2) and ``grasp_prompt`` (String) from BAG in
 bag-time order. Each prompt runs on the latest cloud recorded at most
 ``max_cloud_age_s`` before it, else on the first cloud within
-``cloud_wait_timeout_s`` after it (the grasp node's rule, in bag time). The new
-bag holds every input message unchanged plus the node's outputs
-(``grasps/result``, ``grasps/joint_states``, ``grasps/poses``,
-``grasps/markers``, ``grasps/status``) with the cloud's header, stamped at the
-prompt's bag time plus the real processing time, with the node's QoS.
+``cloud_wait_timeout_s`` after it (the grasp node's rule, in bag time), and is
+handled as the grasp node handles it (:func:`msg_adapters.grasp_request.serve`,
+with the node's settings, request ids and status). The new bag holds every
+input message unchanged plus the node's outputs
+(:data:`msg_adapters.grasp_request.OUTPUTS`), stamped at the prompt's bag
+time plus the real processing time, with the node's QoS.
 """
 from __future__ import annotations
 
 import bisect
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from builtin_interfaces.msg import Time
 from rosbags.rosbag2 import Reader, Writer
 from rosbags.typesys import Stores, get_typestore
 from std_msgs.msg import Header, String
 
 from msg_adapters.cdr import from_cdr, message_class, to_cdr
-from msg_adapters.grasp_markers import grasp_markers_cdr
-from msg_adapters.grasp_msgs import diagnostic_array, error_result, grasp_result, joint_state, pose_array, result_json
-from msg_adapters.point_cloud2 import xyz_from_cloud
+from msg_adapters.grasp_request import OUTPUTS, RequestOptions, Synthesizer, failure, no_cloud_error, output_header, serve
 from t2g_core.errors import InputError
+from t2g_ros import params, qos
 from t2g_ros.bag_qos import qos_to_bag
 from t2g_ros.bag_record import BAG_VERSION, STORAGES
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-OUTPUTS = {  # topic suffix -> (type name, QoS)
-    "grasps/result": ("std_msgs/msg/String", LATCHED),
-    "grasps/joint_states": ("sensor_msgs/msg/JointState", LATCHED),
-    "grasps/poses": ("geometry_msgs/msg/PoseArray", LATCHED),
-    "grasps/markers": ("visualization_msgs/msg/MarkerArray", LATCHED),
-    "grasps/status": ("diagnostic_msgs/msg/DiagnosticArray", RELIABLE),
-}
+#: The request settings of a replay: the grasp node's, with a fixed seed (replays repeat).
+REPLAY_OPTIONS = RequestOptions(seed=0)
 
 
 @dataclass
@@ -58,12 +52,21 @@ def _topic(ns: str, name: str) -> str:
     return f"{ns.rstrip('/')}/{name}" if ns else f"/{name}"
 
 
-def run_bag(bag: str | Path, out: str | Path, pipeline, *, num_grasps: int = 20, seed: int | None = 0,
-            cloud_topic: str = "/object_cloud", prompt_topic: str = "/grasp_prompt", namespace: str = "",
-            max_cloud_age_s: float = 1.0, cloud_wait_timeout_s: float = 5.0, storage: str = "mcap",
-            diffusion_steps: int | None = None, opt_iterations: int | None = None,
-            joint_name_prefix: str = "rh_") -> RunSummary:
-    """Replay ``bag`` through ``pipeline`` (a ``Text2Grasp``) into the new bag ``out`` (must not exist)."""
+def run_bag(bag: str | Path, out: str | Path, pipeline: Synthesizer, *, cloud_topic: str = "/object_cloud",
+            prompt_topic: str = "/grasp_prompt", namespace: str = "", storage: str = "mcap",
+            **settings: Any) -> RunSummary:
+    """Replay ``bag`` through ``pipeline`` (a ``Text2Grasp``) into the new bag ``out`` (must not exist).
+
+    ``settings``: grasp node parameters that are :class:`RequestOptions` fields (``num_grasps``,
+    ``seed``, ``max_points``, ...), checked as the node checks them; None keeps
+    :data:`REPLAY_OPTIONS`' value.
+    """
+    names = {f for f in RequestOptions.__dataclass_fields__}
+    unknown = sorted(set(settings) - names)
+    if unknown:
+        raise InputError(f"unknown settings {unknown}; known: {', '.join(sorted(names))}")
+    options = replace(REPLAY_OPTIONS, **params.checked(
+        params.GRASP_PARAMS, {k: v for k, v in settings.items() if v is not None}))
     bag, out = Path(bag), Path(out)
     if not bag.exists():
         raise InputError(f"no bag at {bag}")
@@ -87,48 +90,35 @@ def run_bag(bag: str | Path, out: str | Path, pipeline, *, num_grasps: int = 20,
         wconn = {c.topic: writer.add_connection(c.topic, c.msgtype, typestore=typestore,
                                                 offered_qos_profiles=list(c.ext.offered_qos_profiles))
                  for c in conns}
-        oconn = {k: writer.add_connection(_topic(namespace, k), tname, typestore=typestore,
-                                          offered_qos_profiles=[qos_to_bag(q)]) for k, (tname, q) in OUTPUTS.items()}
+        oconn = {o.topic: writer.add_connection(_topic(namespace, o.topic), o.msgtype, typestore=typestore,
+                                                offered_qos_profiles=[qos_to_bag(qos.output_qos(o.latched))])
+                 for o in OUTPUTS}
         outputs: list[tuple[int, str, bytes]] = []
         for topic, _, t, raw in records:
             outputs.append((t, topic, raw))
             if topic != prompt_topic:
                 continue
             summary.requests += 1
-            req_id = f"bag_run-{summary.requests}"
+            req_id = f"{params.GRASP_NODE_NAME}-{summary.requests}"
             prompt = from_cdr(raw, String).data
-            cloud_raw = _pick_cloud(clouds, cloud_times, t, max_cloud_age_s, cloud_wait_timeout_s)
             start = time.perf_counter()
-            header = Header()
-            try:
-                if cloud_raw is None:
-                    raise InputError(f"no cloud on {cloud_topic} within {max_cloud_age_s:g} s before or "
-                                     f"{cloud_wait_timeout_s:g} s after the prompt")
-                cloud = from_cdr(cloud_raw, cloud_cls)
-                header = cloud.header
-                grasps = pipeline.synthesize(xyz_from_cloud(cloud), prompt, num_grasps, seed=seed,
-                                             diffusion_steps=diffusion_steps, opt_iterations=opt_iterations)
-            except InputError as exc:
-                elapsed = time.perf_counter() - start
-                res = error_result(request_id=req_id, prompt=prompt, frame_id=header.frame_id, stamp=header.stamp,
-                                   error=str(exc))
-                msgs = {"grasps/result": to_cdr(String(data=result_json(res))),
-                        "grasps/status": to_cdr(diagnostic_array(header, "ERROR", str(exc), {
-                            "request_id": req_id, "latency_s": elapsed, "error": str(exc)}))}
-                summary.failed += 1
+            i = bisect.bisect_right(cloud_times, t)
+            picked = _pick_cloud(cloud_times, i, t, options)
+            if picked is None:
+                latest = from_cdr(clouds[i - 1][1], cloud_cls).header if i else None
+                header = output_header(latest, options.default_frame_id) if latest is not None else \
+                    Header(stamp=Time(sec=t // 10**9, nanosec=t % 10**9), frame_id=options.default_frame_id)
+                age = (t - cloud_times[i - 1]) / 1e9 if i else None
+                reply = failure(req_id, prompt, header, no_cloud_error(cloud_topic, options, age))
             else:
-                elapsed = time.perf_counter() - start
-                res = grasp_result(grasps, request_id=req_id, frame_id=header.frame_id, stamp=header.stamp)
-                msgs = {"grasps/result": to_cdr(String(data=result_json(res))),
-                        "grasps/joint_states": to_cdr(joint_state(grasps, header, prefix=joint_name_prefix)),
-                        "grasps/poses": to_cdr(pose_array(grasps, header)),
-                        "grasps/markers": grasp_markers_cdr(grasps, header),
-                        "grasps/status": to_cdr(diagnostic_array(header, "OK", f"{len(grasps)} grasps", {
-                            "request_id": req_id, "latency_s": elapsed, "num_grasps": len(grasps)}))}
-                summary.ok += 1
+                reply = serve(pipeline, from_cdr(clouds[picked][1], cloud_cls), prompt, req_id, options)
+            elapsed = time.perf_counter() - start
+            summary.ok += reply.ok
+            summary.failed += not reply.ok
             summary.latency_s.append(elapsed)
             stamp = t + round(elapsed * 1e9)
-            outputs += [(stamp, oconn[k].topic, data) for k, data in msgs.items()]
+            outputs += [(stamp, oconn[k].topic, msg if isinstance(msg, bytes) else to_cdr(msg))
+                        for k, msg in reply.outputs(elapsed, params.GRASP_NODE_NAME)]
         by_topic = {**wconn, **{c.topic: c for c in oconn.values()}}
         for stamp, topic, data in sorted(outputs, key=lambda x: x[0]):
             writer.write(by_topic[topic], stamp, data)
@@ -138,11 +128,11 @@ def run_bag(bag: str | Path, out: str | Path, pipeline, *, num_grasps: int = 20,
     return summary
 
 
-def _pick_cloud(clouds, times, t, age_s, wait_s) -> bytes | None:
-    """The latest cloud at most age_s before t, else the first within wait_s after (bag ns)."""
-    i = bisect.bisect_right(times, t)
-    if i > 0 and t - times[i - 1] <= age_s * 1e9:
-        return clouds[i - 1][1]
-    if i < len(times) and times[i] - t <= wait_s * 1e9:
-        return clouds[i][1]
+def _pick_cloud(times: list[int], i: int, t: int, options: RequestOptions) -> int | None:
+    """Index of the latest cloud at most max_cloud_age_s before t, else of the first within
+    cloud_wait_timeout_s after (bag ns; ``i``: the clouds at or before t); None when neither."""
+    if i > 0 and t - times[i - 1] <= options.max_cloud_age_s * 1e9:
+        return i - 1
+    if i < len(times) and times[i] - t <= options.cloud_wait_timeout_s * 1e9:
+        return i
     return None

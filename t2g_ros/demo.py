@@ -23,15 +23,14 @@ from pathlib import Path
 import numpy as np
 import rclpy
 from geometry_msgs.msg import PoseArray
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Header, String
 from visualization_msgs.msg import Marker, MarkerArray
 
 from msg_adapters.point_cloud2 import create_cloud_xyz32
 from t2g_core.data.examples import DEMO_FRAME_ID, DEMO_PROMPT, demo_cloud
+from t2g_ros import qos
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 OUTPUTS = {"grasps/result": String, "grasps/joint_states": JointState, "grasps/poses": PoseArray,
            "grasps/markers": MarkerArray}
 
@@ -99,10 +98,10 @@ def _client(args, out: Path, server: subprocess.Popen) -> int:
         return cb
 
     for topic, kind in OUTPUTS.items():
-        node.create_subscription(kind, topic, keep(topic), LATCHED)
+        node.create_subscription(kind, topic, keep(topic), qos.LATCHED)
     pub_cloud = node.create_publisher(type(create_cloud_xyz32(Header(), np.zeros((1, 3)))), "object_cloud",
-                                      qos_profile_sensor_data)
-    pub_prompt = node.create_publisher(String, "grasp_prompt", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+                                      qos.SENSOR_DATA)
+    pub_prompt = node.create_publisher(String, "grasp_prompt", qos.RELIABLE)
     cloud = demo_cloud()
     try:
         print("waiting for the grasp node (it loads the models first) ...", flush=True)

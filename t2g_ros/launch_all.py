@@ -22,7 +22,7 @@ from t2g_ros.node_runner import parse_cli, run_nodes
 
 def main(args: Sequence[str] | None = None) -> int:
     epilog = "\n\n".join([
-        params.help_text(grasp_node.NODE_NAME, grasp_node.PARAMS),
+        params.help_text(params.GRASP_NODE_NAME, params.GRASP_PARAMS),
         params.help_text(task_node.NODE_NAME, task_node.PARAMS),
     ])
     argv = parse_cli("t2g-launch", "Text2Grasp: the grasp node and the task node in one process.", epilog, args)

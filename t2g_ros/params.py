@@ -1,5 +1,7 @@
 """Node parameters from one table: declared with descriptions, ranges and choices, checked
 both at start (``--ros-args -p k:=v``, ``--params-file``) and on every run-time change.
+:data:`GRASP_PARAMS` is the grasp node's table; ``t2g bag run`` checks its
+options against it (:func:`checked`), so a setting means the same in both.
 
 rclpy enforces a spec's type, integer ``bounds`` (IntegerRange) and
 ``read_only``; the on-set callback installed here adds ``choices``, float
@@ -12,11 +14,16 @@ reads as an integer); :func:`values` gives them as floats.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Sequence, Union
+from typing import Any, Callable, Mapping, Sequence, Union
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+
+from msg_adapters.grasp_markers import COLOR_BY
+from msg_adapters.grasp_request import RequestOptions
+from t2g_core.errors import InputError
+from t2g_ros.qos import CLOUD
 
 Value = Union[bool, int, float, str]
 
@@ -63,6 +70,15 @@ class ParamSpec:
             return f"{self.name} must be one of {', '.join(self.choices)}, got {value!r}"
         return self.check(value) if self.check else None
 
+    def refusal(self, value: Value) -> str | None:
+        """As :meth:`reason`, plus the checks rclpy makes on a node (type, integer bounds)."""
+        kind = float if isinstance(self.default, float) else type(self.default)
+        if kind is not float and (type(value) is not kind):
+            return f"{self.name} must be of type {kind.__name__}, got {value!r}"
+        if kind is int and self.bounds is not None and not self.bounds[0] <= value <= self.bounds[1]:
+            return f"{self.name} must be in {int(self.bounds[0])}..{int(self.bounds[1])}, got {value!r}"
+        return self.reason(value)
+
     def help_line(self) -> str:
         kind = type(self.default).__name__
         limits = ""
@@ -104,3 +120,59 @@ def help_text(node_name: str, specs: Sequence[ParamSpec]) -> str:
     """A parameter list for ``--help``."""
     lines = [f"parameters of {node_name} (set with --ros-args -p NAME:=VALUE or --params-file FILE):"]
     return "\n".join(lines + [s.help_line() for s in specs])
+
+
+def checked(specs: Sequence[ParamSpec], values: Mapping[str, Any]) -> dict[str, Value]:
+    """``values`` checked as a node with ``specs`` checks them (float ones as floats).
+
+    :raises InputError: a name is not in ``specs`` or a value is refused (the message says which).
+    """
+    by_name = {s.name: s for s in specs}
+    out = {}
+    for name, value in values.items():
+        spec = by_name.get(name)
+        if spec is None:
+            raise InputError(f"unknown setting {name!r}; known: {', '.join(by_name)}")
+        why = spec.refusal(value)
+        if why:
+            raise InputError(why)
+        out[name] = float(value) if isinstance(spec.default, float) else value
+    return out
+
+
+def _frame_id(value: Any) -> str | None:
+    return None if value.strip() else "default_frame_id must not be empty"
+
+
+GRASP_NODE_NAME = "t2g_grasp_node"
+_R = RequestOptions()  # the request settings' defaults
+#: The grasp node's parameters; the request settings among them are RequestOptions' fields.
+GRASP_PARAMS: tuple[ParamSpec, ...] = (
+    ParamSpec("hand", "openhand", "hand model: the shipped open hand, or MANO from your own file",
+              choices=("openhand", "mano"), read_only=True),
+    ParamSpec("mano_path", "", "MANO_RIGHT.pkl or its folder, for hand 'mano' "
+              "(empty: $T2G_MANO_PATH or $MANO_MODEL_DIR)", read_only=True),
+    ParamSpec("checkpoint_dir", "", "folder of trained checkpoints (empty: the shipped ones)", read_only=True),
+    ParamSpec("device", "cpu", "torch device for inference", choices=("cpu", "cuda"), read_only=True),
+    ParamSpec("num_grasps", _R.num_grasps, "grasps per request, ranked best first", bounds=(1, 256)),
+    ParamSpec("diffusion_steps", _R.diffusion_steps, "denoising steps (fewer: faster, coarser)", bounds=(1, 100)),
+    ParamSpec("opt_iterations", _R.opt_iterations, "contact optimisation iterations (0: none)", bounds=(0, 1000)),
+    ParamSpec("candidates_per_grasp", _R.candidates_per_grasp, "grasps optimised per grasp published; the best "
+              "are kept (1: fastest)", bounds=(1, 8)),
+    ParamSpec("seed", _R.seed, "random seed of each request (-1: a new random one each time)",
+              bounds=(-1, 2**31 - 1)),
+    ParamSpec("cloud_qos", "sensor_data", "QoS of the object_cloud subscription (best effort or reliable)",
+              choices=tuple(CLOUD), read_only=True),
+    ParamSpec("max_cloud_age_s", _R.max_cloud_age_s, "a prompt uses the latest cloud if received at most this "
+              "long before the prompt, by this node's clock", bounds=(0.0, 3600.0)),
+    ParamSpec("cloud_wait_timeout_s", _R.cloud_wait_timeout_s, "else it waits this long for the next cloud",
+              bounds=(0.0, 600.0)),
+    ParamSpec("default_frame_id", _R.default_frame_id, "frame_id for clouds that have none", check=_frame_id),
+    ParamSpec("joint_name_prefix", _R.joint_name_prefix, "prefix of the names on grasps/joint_states"),
+    ParamSpec("marker_color_by", _R.marker_color_by, "colour of the hand markers, best green to worst red",
+              choices=COLOR_BY),
+    ParamSpec("max_points", _R.max_points, "clouds with more points are refused; big ones are subsampled",
+              bounds=(100, 50_000_000)),
+    ParamSpec("queue_size", 1, "prompts pending while one runs; a newer prompt pushes out the oldest",
+              bounds=(1, 10)),
+)

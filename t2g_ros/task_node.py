@@ -27,14 +27,13 @@ from urllib.parse import urlparse
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Header, String
 
 from msg_adapters.grasp_msgs import MAX_ECHOED_PROMPT, diagnostic_array
 from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
 from t2g_core.errors import InputError
 from t2g_core.tasks import BACKENDS, TaskAnswer, TaskParser, make_task_parser
-from t2g_ros import params
+from t2g_ros import params, qos
 from t2g_ros.node_runner import parse_cli, run_nodes
 from t2g_ros.params import ParamSpec
 from t2g_ros.request_queue import LatestWinsQueue
@@ -42,8 +41,6 @@ from t2g_ros.request_queue import LatestWinsQueue
 NODE_NAME = "t2g_task_node"
 FALLBACK_SOURCE = "offline (fallback"  # how OpenAITaskParser marks an offline answer
 TASK_QUEUE_SIZE = 4
-RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def _check_url(value: Any) -> str | None:
@@ -92,10 +89,10 @@ class TaskNode(Node):
         self._parser: TaskParser | None = None
         self._parser_key: tuple | None = None
         self.requests: LatestWinsQueue[TaskRequest] = LatestWinsQueue(TASK_QUEUE_SIZE)
-        self.pub_prompt = self.create_publisher(String, "grasp_prompt", RELIABLE)
-        self.pub_answer = self.create_publisher(String, "task/answer", LATCHED)
-        self.pub_status = self.create_publisher(DiagnosticArray, "task/status", RELIABLE)
-        self.create_subscription(String, "task", self._on_task, RELIABLE)
+        self.pub_prompt = self.create_publisher(String, "grasp_prompt", qos.RELIABLE)
+        self.pub_answer = self.create_publisher(String, "task/answer", qos.LATCHED)
+        self.pub_status = self.create_publisher(DiagnosticArray, "task/status", qos.RELIABLE)
+        self.create_subscription(String, "task", self._on_task, qos.RELIABLE)
         self._worker = threading.Thread(target=self._work, name="t2g-task-worker", daemon=True)
         self._worker.start()
         self.get_logger().info(f"ready: waiting for tasks on task (back end {self.get_parameter('backend').value})")

@@ -45,7 +45,8 @@ def test_prompt_without_cloud_gives_an_error_result(tmp_path, demo_script, bags,
     assert summary.failed == 1 and summary.ok == 0
     records, _ = bags.read(tmp_path / "out")
     res = json.loads(from_cdr(next(r[3] for r in records if r[0] == "/grasps/result"), String).data)
-    assert res["ok"] is False and "no cloud" in res["error"]
+    assert res["ok"] is False and res["error"].startswith("no point cloud received on /object_cloud within 1 s before")
+    assert res["frame_id"] == demo_script.FRAME_ID  # the latest cloud's header, as the node answers
 
 
 def test_refuses_an_existing_output(tmp_path, demo_script, pipe):

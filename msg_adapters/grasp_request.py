@@ -1,0 +1,186 @@
+"""One grasp request, handled the same way by the grasp node and ``t2g bag run``.
+
+A PointCloud2, a prompt and the :class:`RequestOptions` -> checked points
+(metres, the cloud's frame) -> the pipeline -> a :class:`GraspReply`: the
+``grasps/result`` JSON, the messages of the other outputs and the status.
+Every reply, good or bad, carries the cloud's header (an empty frame_id
+becomes ``default_frame_id``). :data:`OUTPUTS` lists what a request
+publishes, in publishing order. Pure: no node, no ``rclpy.init``; callers
+publish the messages or write them to a bag.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import Any, Callable, Mapping, Protocol
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Header, String
+
+from msg_adapters.grasp_markers import grasp_markers_cdr
+from msg_adapters.grasp_msgs import diagnostic_array, error_result, grasp_result, joint_state, pose_array, result_json
+from msg_adapters.point_cloud2 import xyz_from_cloud
+from t2g_core.errors import InputError
+from t2g_core.geometry.sampling import subsample_points
+from t2g_core.grasp_set import GraspSet
+
+__all__ = ["OUTPUTS", "RESULT", "STATUS", "GraspReply", "Output", "RequestOptions", "cloud_points", "failure",
+           "no_cloud_error", "output_header", "serve"]
+
+
+@dataclass(frozen=True)
+class RequestOptions:
+    """What a request's settings mean; the grasp node's parameters of the same names.
+
+    ``seed`` -1 draws a new random seed per request. ``max_points``: larger
+    clouds are refused; clouds larger than the pipeline takes are subsampled.
+    A prompt runs on a cloud received at most ``max_cloud_age_s`` before it,
+    else on the first within ``cloud_wait_timeout_s`` after it.
+    """
+
+    num_grasps: int = 20
+    diffusion_steps: int = 100
+    opt_iterations: int = 200
+    candidates_per_grasp: int = 2
+    seed: int = -1
+    max_points: int = 2_000_000
+    max_cloud_age_s: float = 1.0
+    cloud_wait_timeout_s: float = 5.0
+    default_frame_id: str = "camera_link"
+    joint_name_prefix: str = "rh_"
+    marker_color_by: str = "rank"
+
+    @classmethod
+    def from_values(cls, values: Mapping[str, Any]) -> "RequestOptions":
+        """The options named in ``values`` (e.g. all of a node's parameters; other names are ignored)."""
+        return cls(**{f.name: values[f.name] for f in fields(cls) if f.name in values})
+
+    @property
+    def pipeline_seed(self) -> int | None:
+        return None if self.seed < 0 else self.seed
+
+
+@dataclass(frozen=True)
+class Output:
+    """A published output: topic (relative), message type, latched or a reliable stream, and how it is
+    made from a good request's grasps (None: made for every request, good or bad)."""
+
+    topic: str
+    msgtype: str
+    latched: bool
+    build: Callable[[GraspSet, Header, RequestOptions], Any] | None = None
+
+
+def _joints(grasps: GraspSet, header: Header, options: RequestOptions) -> Any:
+    return joint_state(grasps, header, prefix=options.joint_name_prefix) if len(grasps) else None
+
+
+RESULT, STATUS = "grasps/result", "grasps/status"
+#: In publishing order: the result first (what clients wait for), the status last.
+OUTPUTS: tuple[Output, ...] = (
+    Output(RESULT, "std_msgs/msg/String", True),
+    Output("grasps/joint_states", "sensor_msgs/msg/JointState", True, _joints),
+    Output("grasps/poses", "geometry_msgs/msg/PoseArray", True, lambda g, h, o: pose_array(g, h)),
+    # CDR bytes: publishers and bags take them as they are (see grasp_markers).
+    Output("grasps/markers", "visualization_msgs/msg/MarkerArray", True,
+           lambda g, h, o: grasp_markers_cdr(g, h, color_by=o.marker_color_by)),
+    Output(STATUS, "diagnostic_msgs/msg/DiagnosticArray", False),
+)
+
+
+class Synthesizer(Protocol):
+    """``Text2Grasp`` or ``Text2GraspProcess``."""
+
+    config: Any
+
+    def synthesize(self, points: np.ndarray, prompt: str, num_grasps: int = 20, seed: int | None = None,
+                   **kwargs: Any) -> GraspSet: ...
+
+
+@dataclass(frozen=True)
+class GraspReply:
+    """What one request publishes. ``messages``: topic -> message (or CDR bytes) of the grasp outputs."""
+
+    request_id: str
+    header: Header
+    result: dict[str, Any]
+    messages: dict[str, Any]
+    level: str  # of the status: "OK", "WARN" or "ERROR"
+    summary: str  # the status message
+
+    @property
+    def ok(self) -> bool:
+        return bool(self.result["ok"])
+
+    def status(self, latency_s: float, name: str, **extra: Any) -> DiagnosticArray:
+        """The status: request_id, latency_s (the caller's measure), num_grasps, error, then ``extra``."""
+        return diagnostic_array(self.header, self.level, self.summary, {
+            "request_id": self.request_id, "latency_s": latency_s, "num_grasps": len(self.result["grasps"]),
+            "error": self.result["error"], **extra}, name=name)
+
+    def outputs(self, latency_s: float, name: str, **extra: Any) -> list[tuple[str, Any]]:
+        """(topic, message) pairs in the order of :data:`OUTPUTS`; the status as :meth:`status` makes it."""
+        made = {RESULT: String(data=result_json(self.result)), **self.messages,
+                STATUS: self.status(latency_s, name, **extra)}
+        return [(o.topic, made[o.topic]) for o in OUTPUTS if o.topic in made]
+
+
+def cloud_points(cloud: PointCloud2, max_points: int) -> np.ndarray:
+    """(N, 3) finite coordinates in metres in the cloud's frame, or InputError saying what is wrong."""
+    n = int(cloud.width) * int(cloud.height)
+    if n == 0:
+        raise InputError("the point cloud on object_cloud is empty (width * height = 0)")
+    if n > max_points:
+        raise InputError(
+            f"the point cloud has {n:,} points, more than max_points = {max_points:,}; "
+            f"downsample it first (e.g. a voxel grid filter) or raise max_points"
+        )
+    points = xyz_from_cloud(cloud, skip_nans=True)
+    if len(points) == 0:
+        raise InputError(f"all {n:,} points of the cloud are NaN or infinite; check the sensor and its filters")
+    return points
+
+
+def output_header(header: Header, default_frame_id: str) -> Header:
+    """``header``; an empty frame_id becomes ``default_frame_id`` (outputs never carry an empty one)."""
+    return header if header.frame_id.strip() else Header(stamp=header.stamp, frame_id=default_frame_id)
+
+
+def no_cloud_error(topic: str, options: RequestOptions, latest_age_s: float | None) -> str:
+    """The error of a prompt that found no cloud in time (``latest_age_s``: None when none came yet)."""
+    age = "" if latest_age_s is None else f" (the latest is {latest_age_s:.1f} s old)"
+    return (f"no point cloud received on {topic} within {options.max_cloud_age_s:g} s before "
+            f"or {options.cloud_wait_timeout_s:g} s after the prompt{age}")
+
+
+def failure(request_id: str, prompt: str, header: Header, error: str, level: str = "ERROR") -> GraspReply:
+    """The ``ok: false`` reply: the result with ``error`` and a status of ``level``, nothing else."""
+    result = error_result(request_id=request_id, prompt=prompt, frame_id=header.frame_id, stamp=header.stamp,
+                          error=error)
+    return GraspReply(request_id, header, result, {}, level, error)
+
+
+def serve(pipeline: Synthesizer, cloud: PointCloud2, prompt: str, request_id: str,
+          options: RequestOptions) -> GraspReply:
+    """Run one request; bad input (cloud or prompt) gives an ``ok: false`` reply saying what to change.
+
+    Errors of the pipeline other than ``InputError`` propagate.
+    """
+    header = output_header(cloud.header, options.default_frame_id)
+    seed = options.pipeline_seed
+    try:
+        points = cloud_points(cloud, options.max_points)
+        limit = pipeline.config.max_input_points
+        if len(points) > limit:  # max_points may allow more than the pipeline takes
+            points = points[subsample_points(points, limit, seed=seed)]
+        grasps = pipeline.synthesize(
+            points, prompt, num_grasps=options.num_grasps, seed=seed, diffusion_steps=options.diffusion_steps,
+            opt_iterations=options.opt_iterations, candidates_per_grasp=options.candidates_per_grasp,
+        )
+    except InputError as exc:
+        return failure(request_id, prompt, header, str(exc))
+    result = grasp_result(grasps, request_id=request_id, frame_id=header.frame_id, stamp=header.stamp)
+    made = {o.topic: o.build(grasps, header, options) for o in OUTPUTS if o.build is not None}
+    summary = f"{len(grasps)} grasps for {grasps.part or '?'} of {grasps.category or '?'}"
+    return GraspReply(request_id, header, result, {k: v for k, v in made.items() if v is not None}, "OK", summary)
