@@ -1,8 +1,9 @@
-"""``t2g bag``: record and play rosbag2 bags (``t2g.commands`` entry point).
+"""``t2g bag``: record, play, run, reindex and inspect rosbag2 bags (``t2g.commands`` entry point).
 
 Each sub-subcommand is one ``_add_*`` function that defines its parser and
 handler; ``_SUBCOMMANDS`` lists them. The ROS modules are imported when a
-command runs, so ``t2g --help`` stays fast and works without rclpy.
+command runs, so ``t2g --help`` stays fast and works without rclpy; ``reindex``
+and ``info`` need only rosbags.
 """
 from __future__ import annotations
 
@@ -22,8 +23,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``bag`` subcommand with its sub-subcommands to the ``t2g`` parser."""
     parser = subparsers.add_parser(
         "bag",
-        help="record, play and run rosbag2 bags (mcap or sqlite3) that ros2 bag reads",
-        description="Record live ROS 2 topics into a bag, or play a bag into live topics.",
+        help="record, play, run, reindex and inspect rosbag2 bags (mcap or sqlite3) that ros2 bag reads",
+        description="Record live ROS 2 topics into a bag, play a bag into live topics, repair a bag whose "
+        "recorder died (reindex), or print what a bag holds (info).",
     )
     sub = parser.add_subparsers(dest="bag_command", metavar="BAG_COMMAND")
     sub.required = True
@@ -51,7 +53,9 @@ def _report(summary, json_path: str | None) -> int:
 def _add_record(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("record", help="record topics into a new bag", description=(
         "Subscribe to TOPICS as they appear (type and QoS from the graph) and write the raw "
-        "messages into the new bag folder BAG, until --duration, --max-messages or Ctrl-C."
+        "messages into the new bag folder BAG, until --duration, --max-messages or Ctrl-C. What arrived "
+        "is flushed to disk every half second: if the recorder is killed, 't2g bag reindex BAG' makes the "
+        "bag readable with all but the last second."
     ))
     p.add_argument("--topics", nargs="+", required=True, metavar="T", help="topic names to record")
     p.add_argument("--out", required=True, metavar="BAG", help="bag folder to create (must not exist)")
@@ -139,4 +143,47 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-_SUBCOMMANDS = (_add_record, _add_play, _add_run)
+def _add_reindex(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("reindex", help="rebuild the metadata (and mcap index) of a bag whose recorder died",
+                       description=(
+        "Like 'ros2 bag reindex': write BAG/metadata.yaml from the bag's .mcap or .db3 files, so rosbags and "
+        "ros2 bag read it. An mcap file without its index (its recorder was killed) is rewritten from its "
+        "complete records; an sqlite3 file's unfinished transaction is rolled back. Do not run it on a bag "
+        "that is still being recorded."
+    ))
+    p.add_argument("bag", metavar="BAG", help="bag folder (rosbag2, mcap or sqlite3)")
+    p.add_argument("--json", metavar="PATH", help="write a summary JSON object ('-' = stdout)")
+
+    def run(args: argparse.Namespace) -> int:
+        from t2g_ros.bag_reindex import reindex
+
+        summary = reindex(args.bag)
+        if summary.recovered_files:
+            print(f"t2g bag reindex: rewrote {', '.join(summary.recovered_files)} with an index "
+                  f"({summary.dropped_bytes} bytes of cut or corrupt records dropped)", file=sys.stderr)
+        return _report(summary, args.json)
+
+    p.set_defaults(func=run)
+
+
+def _add_info(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("info", help="print what a bag holds (the fields of ros2 bag info)", description=(
+        "Print the files, size, storage id, duration, start and end, message count and, per topic, type, "
+        "count and serialization format of BAG, as 'ros2 bag info' does."
+    ))
+    p.add_argument("bag", metavar="BAG", help="bag folder (rosbag2, mcap or sqlite3)")
+    p.add_argument("--json", metavar="PATH", help="write the fields as a JSON object ('-' = stdout, instead of text)")
+
+    def run(args: argparse.Namespace) -> int:
+        from t2g_ros.bag_info import bag_info, format_info
+
+        info = bag_info(args.bag)
+        if args.json != "-":
+            print(format_info(info))
+        write_json(asdict(info), args.json)
+        return 0
+
+    p.set_defaults(func=run)
+
+
+_SUBCOMMANDS = (_add_record, _add_play, _add_run, _add_reindex, _add_info)

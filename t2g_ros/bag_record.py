@@ -5,6 +5,10 @@ stamped with the receive time (ns, the node's clock). Each topic is subscribed
 once it appears in the graph, with the type the graph reports and a QoS that
 hears all its publishers; their offered QoS profiles are stored in the bag's
 metadata, as ``ros2 bag record`` stores them.
+
+What arrived is flushed to disk every :data:`FLUSH_PERIOD_S`, so a recorder
+killed with SIGKILL loses at most the last second; ``t2g bag reindex`` then
+rebuilds the bag's index and metadata.yaml. SIGINT / SIGTERM close the bag.
 """
 from __future__ import annotations
 
@@ -14,7 +18,7 @@ from pathlib import Path
 from typing import Sequence
 
 from rclpy.node import Node
-from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2 import StoragePlugin
 from rosbags.typesys import Stores, get_typestore
 from tqdm import tqdm
 
@@ -22,12 +26,15 @@ from msg_adapters.cdr import message_class
 from t2g_core.errors import InputError
 from t2g_ros.bag_qos import qos_to_bag, request_for_offers
 from t2g_ros.bag_session import ros_node
+from t2g_ros.bag_writer import FlushingWriter
 
-__all__ = ["BAG_VERSION", "STORAGES", "RecordSummary", "record"]
+__all__ = ["BAG_VERSION", "FLUSH_PERIOD_S", "STORAGES", "RecordSummary", "record"]
 
 STORAGES = {"mcap": StoragePlugin.MCAP, "sqlite3": StoragePlugin.SQLITE3}
 #: rosbag2 metadata version 9: what Jazzy's ros2 bag writes (QoS enums as names).
 BAG_VERSION = 9
+#: Seconds between flushes to disk: a killed recorder loses less than this plus one spin (0.1 s).
+FLUSH_PERIOD_S = 0.5
 # Graph polls for topics not yet subscribed, seconds.
 _DISCOVERY_PERIOD_S = 0.1
 
@@ -47,7 +54,9 @@ class RecordSummary:
 class _Recorder:
     """Subscribes topics as they appear and writes what arrives to an open Writer."""
 
-    def __init__(self, node: Node, writer: Writer, topics: Sequence[str], max_messages: int | None, progress: tqdm):
+    def __init__(
+        self, node: Node, writer: FlushingWriter, topics: Sequence[str], max_messages: int | None, progress: tqdm
+    ):
         self.node, self.writer, self.progress = node, writer, progress
         self.pending = list(dict.fromkeys(topics))
         self.max_messages = max_messages
@@ -146,19 +155,25 @@ def record(
     summary = RecordSummary(bag=str(out), storage=storage)
     with ros_node("t2g_bag_recorder", ros_args) as (node, executor, stop):
         names = [_resolve(node, t) for t in topics]
-        writer = Writer(out, version=BAG_VERSION, storage_plugin=STORAGES[storage])
+        writer = FlushingWriter(out, version=BAG_VERSION, storage_plugin=STORAGES[storage])
         writer.open()
         start = time.monotonic()
         try:
             with tqdm(desc="recording", unit="msg", disable=None) as progress:
                 recorder = _Recorder(node, writer, names, max_messages, progress)
-                node.get_logger().info(f"recording to {out}; waiting for {', '.join(names)}")
-                next_poll = start
+                node.get_logger().info(
+                    f"recording to {out}; waiting for {', '.join(names)}; "
+                    f"flushed every {FLUSH_PERIOD_S} s (if killed: t2g bag reindex {out})"
+                )
+                next_poll = next_flush = start
                 while not summary.stopped_by:
                     now = time.monotonic()
                     if now >= next_poll:
                         recorder.discover()
                         next_poll = now + _DISCOVERY_PERIOD_S
+                    if now >= next_flush:
+                        writer.flush()
+                        next_flush = now + FLUSH_PERIOD_S
                     executor.spin_once(timeout_sec=_DISCOVERY_PERIOD_S)
                     if stop.is_set():
                         summary.stopped_by = "signal"
