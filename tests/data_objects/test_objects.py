@@ -121,10 +121,19 @@ def test_blades_are_at_least_2mm_thick(category, part):
             assert 0.002 - 1e-6 <= np.ptp(side[:, 1]) <= 0.0031
 
 
+@pytest.mark.parametrize("family", object_spec("scissors").families)
+def test_every_scissors_loop_leaves_room_for_a_finger(family):
+    for seed in SEEDS[:2]:
+        pm = generate_object("scissors", seed, family)
+        y_top = part_vertices(pm, "handles")[:, 1].max()
+        for y in (0.8 * y_top, -0.8 * y_top):  # a slice through one half's loop only
+            assert largest_opening(pm, "handles", y) >= 0.02 - 1.5e-3, (family, seed, y)
+
+
 FAMILY_CASES = [(c, f) for c in list_categories() for f in object_spec(c).families]
 
 
-DIVERSE = ("mug", "bottle", "knife")  # categories with their families in place
+DIVERSE = ("mug", "bottle", "knife", "scissors")  # categories with their families in place
 
 
 @pytest.mark.parametrize("category", DIVERSE)

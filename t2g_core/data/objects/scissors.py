@@ -2,10 +2,13 @@
 
 Frame: loops at the bottom (z = 0), blade tips at the top (+z); the scissors
 lie in the x-z plane, opened by a few degrees, thickness along y; the pivot
-is on the z axis. Sizes: overall length 13-21 cm, blades 2-2.8 mm thick,
-loop openings >= 2 cm across (thumb) and up to 4.4 cm long (fingers), loops
-4-7 mm thick. "blades" is both blades and the pivot; "handles" both loops
-and their shanks.
+is on the z axis. Families: ``office`` (two round loops, pointed tips,
+15-21 cm), ``offset`` (a round thumb loop and a long finger loop, 16-23 cm),
+``shears`` (long blades and a loop for three fingers, 5-7 cm long, 20-26 cm)
+and ``blunt`` (children's and nail scissors: short, two round loops, rounded
+tips, 12-14.5 cm). Blades 2-2.8 mm thick, loops 4-7 mm thick; every loop
+opening is >= 2 cm across. "blades" is both blades and the pivot; "handles"
+both loops and their shanks.
 """
 from __future__ import annotations
 
@@ -16,8 +19,18 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import ccw, ellipse, extrude_xz
 from t2g_core.geometry.part_mesh import PartMesh
 
-FAMILIES = ("classic",)
-EXTENTS = {"z": (0.13, 0.21)}  # overall length
+FAMILIES = ("office", "offset", "shears", "blunt")
+EXTENTS = {"z": (0.12, 0.26)}  # overall length
+# family -> (overall length (m), the two loops: "thumb", "finger" (two) or "hand" (three fingers), pointed tips)
+DESIGNS = {
+    "office": ((0.15, 0.21), ("thumb", "thumb"), True),
+    "offset": ((0.16, 0.23), ("thumb", "finger"), True),
+    "shears": ((0.20, 0.26), ("thumb", "hand"), True),
+    "blunt": ((0.12, 0.145), ("thumb", "thumb"), False),
+}
+# loop -> ranges of the opening's half-width and half-height (m)
+LOOPS = {"thumb": ((0.010, 0.013), (0.010, 0.013)), "finger": ((0.011, 0.015), (0.014, 0.022)),
+         "hand": ((0.011, 0.014), (0.025, 0.035))}
 
 
 def blade_outline(length: float, root_w: float, pointed: bool) -> np.ndarray:
@@ -28,45 +41,34 @@ def blade_outline(length: float, root_w: float, pointed: bool) -> np.ndarray:
     return ccw(np.concatenate([[[0.0, -root_w]], back, [[0.6 * root_w, -root_w]]]))
 
 
-def loop_section(rng: np.random.Generator, finger: bool) -> tuple[CrossSection, float, float]:
-    """A loop centred on the (x, z) origin: (annulus, outer half-width, outer half-height).
-
-    Thumb loops are round with a 2-2.6 cm opening; finger loops are longer (up to 4.4 cm).
-    """
-    a_in = rng.uniform(0.011, 0.015) if finger else rng.uniform(0.010, 0.013)
-    b_in = rng.uniform(0.014, 0.022) if finger else rng.uniform(0.010, 0.013)
+def handle_section(rng: np.random.Generator, loop: str, pivot_to_loop: float, boss_r: float) -> CrossSection:
+    """A ``LOOPS[loop]`` loop plus a straight tapered shank of one closed half, pivot at the origin,
+    loop on the -x side; the opening is cut last, so the shank never narrows it."""
+    a_in, b_in = (rng.uniform(*r) for r in LOOPS[loop])
     rim = rng.uniform(0.003, 0.006)
-    return ellipse(a_in + rim, b_in + rim, 72) - ellipse(a_in, b_in, 72), a_in + rim, b_in + rim
-
-
-def handle_section(rng: np.random.Generator, finger: bool, pivot_to_loop: float, boss_r: float) -> CrossSection:
-    """Loop plus straight tapered shank of one closed half, pivot at the origin, loop on the -x side."""
-    loop, a_out, b_out = loop_section(rng, finger)
+    a_out, b_out = a_in + rim, b_in + rim
     centre = (-(a_out + rng.uniform(0.001, 0.004)), -pivot_to_loop)
     shank_w = rng.uniform(0.006, 0.009)
     top = (centre[0] + 0.3 * a_out, centre[1] + 0.8 * b_out)
     shank = (CrossSection.circle(0.5 * shank_w, 24).translate((0.0, -0.6 * boss_r))
              + CrossSection.circle(0.65 * shank_w, 24).translate(top)).hull()
-    return loop.translate(centre) + shank
+    return ellipse(a_out, b_out, 72).translate(centre) + shank - ellipse(a_in, b_in, 72).translate(centre)
 
 
 def generate(rng: np.random.Generator, family: str) -> PartMesh:
-    """One random pair of scissors (metres, frame above)."""
-    total = rng.uniform(*EXTENTS["z"])
+    """One random pair of scissors of ``family`` (metres, frame above)."""
+    lengths, loops, pointed = DESIGNS[family]
+    total = rng.uniform(*lengths)
     opening = rng.uniform(3.0, 12.0)  # degrees each half turns from closed
     blade_t = rng.uniform(0.002, 0.0028)
     handle_t = rng.uniform(0.004, 0.007)
     boss_r = rng.uniform(0.006, 0.009)
     root_w = rng.uniform(0.008, 0.013)
-    pointed = bool(rng.random() < 0.6)
-    pivot_to_loop = rng.uniform(0.3, 0.38) * total
-    finger_on_a = bool(rng.random() < 0.5)  # which half carries the long finger loop (symmetric if both)
-    both_round = rng.random() < 0.3
-
-    sections = []
-    for is_a in (True, False):
-        finger = (not both_round) and (finger_on_a == is_a)
-        sections.append(handle_section(rng, finger, pivot_to_loop, boss_r))
+    # Loops of three fingers need a longer lever below the pivot.
+    pivot_to_loop = rng.uniform(0.3, 0.38) * total + (0.015 if "hand" in loops else 0.0)
+    if rng.random() < 0.5:  # which half carries the thumb loop
+        loops = loops[::-1]
+    sections = [handle_section(rng, loop, pivot_to_loop, boss_r) for loop in loops]
     # Lowest point after opening: rotating by the angle maps (x, z) to z' = -x sin + z cos (half B mirrored).
     s, c = np.sin(np.radians(opening)), np.cos(np.radians(opening))
     z_low = min(np.min(-sign * p[:, 0] * s + p[:, 1] * c)
