@@ -1,9 +1,12 @@
 """Hammer: an oval handle along +z and a head across it along x.
 
 Frame: handle butt at z = 0, head at the top; the head's striking face points
-to +x and its claw, peen or second face to -x. Sizes: overall length 25-35 cm,
-head 9-15 cm long; steel heads 2.2-3.2 cm high, mallet heads 4.5-6.5 cm
-across. Kinds: claw, ball-peen, club (two faces) and mallet.
+to +x and its claw, peen or second face to -x. Families (overall length):
+``claw`` (a curved, slotted claw, 26-40 cm), ``ball_peen`` (a ball on a neck,
+22-38 cm), ``club`` (a heavy two-faced lump head, 3-4.5 cm high, 20-30 cm)
+and ``mallet`` (a cylindrical wood or rubber head 4.5-8 cm across, 22-36 cm).
+Heads 9-15 cm long; steel heads 2.2-3.2 cm high. Handles are straight ovals
+or flare into a swelled grip at the butt.
 """
 from __future__ import annotations
 
@@ -14,8 +17,9 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import arc_path, extrude_xz, pchip, revolve, rounded_rect, sweep
 from t2g_core.geometry.part_mesh import PartMesh
 
-FAMILIES = ("classic",)
-EXTENTS = {"z": (0.25, 0.35)}  # overall length
+FAMILIES = ("claw", "ball_peen", "club", "mallet")
+EXTENTS = {"z": (0.20, 0.40)}  # overall length
+LENGTHS = {"claw": (0.26, 0.40), "ball_peen": (0.22, 0.38), "club": (0.20, 0.30), "mallet": (0.22, 0.36)}
 
 
 def along_x(solid_along_z: Manifold, x0: float, z: float, sign: float) -> Manifold:
@@ -34,12 +38,12 @@ def steel_head(rng: np.random.Generator, kind: str, top: float, head_len: float)
 
     Returns the head and its height (m).
     """
-    height = rng.uniform(0.022, 0.032)
-    width = rng.uniform(0.022, 0.03)
+    height = rng.uniform(0.03, 0.045) if kind == "club" else rng.uniform(0.022, 0.032)
+    width = rng.uniform(0.9, 1.0) * height if kind == "club" else rng.uniform(0.022, 0.03)
     zc = top - height / 2
     block_x = rng.uniform(0.03, 0.04)
     block = Manifold.extrude(rounded_rect(block_x, width, 0.004), height).translate((0.0, 0.0, top - height))
-    face_r = rng.uniform(0.85, 1.0) * min(0.016, height / 2)  # no taller than the block
+    face_r = rng.uniform(0.85, 1.0) * min(0.016 if kind != "club" else 0.022, height / 2)  # no taller than the block
     fore = head_len * rng.uniform(0.42, 0.5)  # from the handle axis to the face
     head = block + along_x(face_solid(face_r, fore - 0.01, 0.002), 0.01, zc, 1.0)
     back = head_len - fore
@@ -61,14 +65,15 @@ def steel_head(rng: np.random.Generator, kind: str, top: float, head_len: float)
 
 
 def generate(rng: np.random.Generator, family: str) -> PartMesh:
-    """One random hammer (metres, frame above)."""
-    total = rng.uniform(*EXTENTS["z"])
-    kind = rng.choice(["claw", "ball_peen", "club", "mallet"])
-    head_len = rng.uniform(0.10, 0.13) if kind == "mallet" else rng.uniform(0.09, 0.15)
+    """One random hammer of ``family`` (metres, frame above)."""
+    kind = family
+    total = rng.uniform(*LENGTHS[kind])
+    size = (total - EXTENTS["z"][0]) / (EXTENTS["z"][1] - EXTENTS["z"][0])
+    head_len = rng.uniform(0.10, 0.14) if kind == "mallet" else rng.uniform(0.09, 0.11 + 0.04 * size)
 
     asm = PartAssembler("hammer")
     if kind == "mallet":
-        diameter = rng.uniform(0.045, 0.065)
+        diameter = rng.uniform(0.045, 0.06 + 0.02 * size)
         head = revolve(np.array([[0.0, diameter / 2 - 0.004], [0.004, diameter / 2],
                                  [head_len - 0.004, diameter / 2], [head_len, diameter / 2 - 0.004]]), 64)
         head = along_x(head, -head_len / 2, total - diameter / 2, 1.0)
@@ -77,10 +82,13 @@ def generate(rng: np.random.Generator, family: str) -> PartMesh:
         head, height = steel_head(rng, kind, total, head_len)
         head_low = total - height
     handle_len = head_low + 0.6 * (total - head_low)  # runs up into the eye
-    grip = rng.uniform(0.2, 0.4)
-    knots = np.array([[0.0, 0.75], [0.012 / handle_len, 1.0], [grip, 1.0], [0.8, rng.uniform(0.7, 0.82)],
-                      [1.0, rng.uniform(0.7, 0.8)]])
-    prof = pchip(knots, 32)
+    grip = rng.uniform(0.25, 0.4)
+    if rng.random() < 0.5:  # straight oval
+        knots = np.array([[0.0, 0.8], [0.012 / handle_len, 1.0], [grip, 1.0], [1.0, rng.uniform(0.85, 0.95)]])
+    else:  # a swelled grip flaring at the butt, a slim neck under the head
+        knots = np.array([[0.0, 0.85], [0.012 / handle_len, 1.12], [0.03 / handle_len, 1.0], [grip, 1.0],
+                          [0.8, rng.uniform(0.7, 0.82)], [1.0, rng.uniform(0.7, 0.8)]])
+    prof = pchip(knots, 40)
     prof[:, 0] *= handle_len
     handle = revolve(prof).scale((rng.uniform(0.013, 0.017), rng.uniform(0.010, 0.013), 1.0))
     return asm.build(asm.tag("handle", handle) + asm.tag("head", head))
