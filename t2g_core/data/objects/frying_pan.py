@@ -1,9 +1,16 @@
 """Frying pan: a shallow hollow pan and a long handle rising towards +x.
 
 Frame: the pan stands on z = 0 with its axis on +z; the handle leaves the rim
-on the +x side, rising 8-25 degrees. Sizes: rim diameter 18-28 cm, handle
-15-22 cm long (horizontal reach beyond the rim), walls 3-5 mm, sides 3-6 cm
-high, optional hanging hole near the handle end.
+on the +x side, rising 5-25 degrees. Families (rim diameter; side height):
+
+- ``skillet``: flared sides with a rounded corner, 18-30 cm; 3-6 cm.
+- ``saute``: near-vertical sides with a tight corner, 18-30 cm; 5-8 cm.
+- ``crepe``: a flat disc with a low flared rim, 18-32 cm; 1.4-2.2 cm.
+- ``wok``: a round-bottomed bowl on a small flat base, 24-32 cm; 7-10 cm.
+
+Handles: 14-24 cm long (horizontal reach beyond the rim, longer on larger
+pans), a flat bar or a round tube, optional hanging hole near the end;
+walls 3-5 mm. Small pans (16 cm) are skillets and sautes.
 """
 from __future__ import annotations
 
@@ -14,15 +21,22 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import ellipse, hollow_revolve, rounded_rect, sweep
 from t2g_core.geometry.part_mesh import PartMesh
 
-FAMILIES = ("classic",)
-EXTENTS = {"y": (0.18, 0.28), "x": (0.33, 0.50)}  # rim diameter; rim diameter + handle reach
+FAMILIES = ("skillet", "saute", "crepe", "wok")
+EXTENTS = {"y": (0.16, 0.32), "x": (0.30, 0.56)}  # rim diameter; rim diameter + handle reach
+# family -> ranges of (rim diameter, side height, side angle from vertical (degrees), corner radius / height)
+SHAPES = {
+    "skillet": ((0.16, 0.30), (0.03, 0.06), (10.0, 35.0), (0.3, 0.6)),
+    "saute": ((0.16, 0.30), (0.05, 0.08), (0.0, 6.0), (0.15, 0.3)),
+    "crepe": ((0.18, 0.32), (0.014, 0.022), (30.0, 50.0), (0.4, 0.6)),
+    "wok": ((0.24, 0.32), (0.07, 0.10), (15.0, 25.0), (1.2, 1.35)),
+}
 
 
-def pan_profile(rng: np.random.Generator, radius: float, depth: float) -> np.ndarray:
+def pan_profile(rng: np.random.Generator, family: str, radius: float, depth: float) -> np.ndarray:
     """(N, 2) outer ``(z, r)``: flat base, a rounded corner tangent to a straight flared side, rim ``radius``."""
-    flare = np.radians(rng.uniform(10.0, 35.0))  # side angle from vertical
-    corner = rng.uniform(0.3, 0.6) * depth
-    psi = np.linspace(0.0, np.pi / 2 - flare, 10)
+    flare = np.radians(rng.uniform(*SHAPES[family][2]))  # side angle from vertical
+    corner = rng.uniform(*SHAPES[family][3]) * depth
+    psi = np.linspace(0.0, np.pi / 2 - flare, 16 if family == "wok" else 10)
     arc = np.stack([corner * (1 - np.cos(psi)), corner * np.sin(psi)], axis=1)  # (z, r - base radius)
     side_z = np.linspace(arc[-1, 0], depth, 6)[1:]
     side = np.stack([side_z, arc[-1, 1] + (side_z - arc[-1, 0]) * np.tan(flare)], axis=1)
@@ -32,16 +46,18 @@ def pan_profile(rng: np.random.Generator, radius: float, depth: float) -> np.nda
 
 
 def generate(rng: np.random.Generator, family: str) -> PartMesh:
-    """One random frying pan (metres, frame above)."""
-    radius = rng.uniform(*EXTENTS["y"]) / 2
-    depth = rng.uniform(0.03, 0.06)
+    """One random frying pan of ``family`` (metres, frame above)."""
+    diameters, depths = SHAPES[family][:2]
+    radius = rng.uniform(*diameters) / 2
+    size = (2 * radius - EXTENTS["y"][0]) / (EXTENTS["y"][1] - EXTENTS["y"][0])
+    depth = rng.uniform(*depths)
     wall = rng.uniform(0.003, 0.005)
-    prof = pan_profile(rng, radius, depth)
+    prof = pan_profile(rng, family, radius, depth)
     outer, cavity = hollow_revolve(prof, wall, bottom=rng.uniform(0.004, 0.007), segments=72)
 
-    reach = rng.uniform(0.15, 0.22) - 0.004  # keep the end cap inside the size range
-    rise = np.radians(rng.uniform(8.0, 25.0))
-    z_root = depth - rng.uniform(0.008, 0.015)
+    reach = rng.uniform(0.14, 0.18 + 0.06 * size) - 0.004  # keep the end cap inside the size range
+    rise = np.radians(rng.uniform(5.0, 15.0) if family == "wok" else rng.uniform(8.0, 25.0))
+    z_root = max(depth - rng.uniform(0.008, 0.015), 0.009)
     bow = rng.uniform(-0.004, 0.008)  # > 0: the handle bows upward in the middle
     x_wall = float(np.interp(z_root, prof[:, 0], prof[:, 1]))  # outer wall where the handle joins
     # Starts inside the cavity (the cavity cut trims the root flush with the inner wall), runs level
