@@ -55,7 +55,7 @@ def generate(rng: np.random.Generator, family: str) -> PartMesh:
     prof = pan_profile(rng, family, radius, depth)
     outer, cavity = hollow_revolve(prof, wall, bottom=rng.uniform(0.004, 0.007), segments=72)
 
-    reach = rng.uniform(0.14, 0.18 + 0.06 * size) - 0.004  # keep the end cap inside the size range
+    reach = rng.uniform(0.145, 0.18 + 0.06 * size) - 0.004  # keep the end cap inside the size range
     rise = np.radians(rng.uniform(5.0, 15.0) if family == "wok" else rng.uniform(8.0, 25.0))
     z_root = max(depth - rng.uniform(0.008, 0.015), 0.009)
     bow = rng.uniform(-0.004, 0.008)  # > 0: the handle bows upward in the middle
