@@ -2,10 +2,11 @@
 from __future__ import annotations
 
 import numpy as np
+import trimesh
 
+from t2g_core.geometry.inside import contains
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.metrics import validation
-from t2g_core.metrics.inside import inside_closed_mesh
 from t2g_core.metrics.object_cache import ObjectCache, cache_or_temporary
 from t2g_core.metrics.voxels import DEFAULT_PITCH_M
 
@@ -37,5 +38,5 @@ def solid_intersection_volume_cm3(
         voxels = objects.voxels(obj_mesh, pitch)
         for g, hand in enumerate(verts):
             centres = voxels.centres_in_box(hand.min(axis=0), hand.max(axis=0))
-            volume[g] = np.count_nonzero(inside_closed_mesh(hand, faces, centres))
+            volume[g] = np.count_nonzero(contains(trimesh.Trimesh(hand, faces, process=False), centres))
     return volume * pitch**3 * 1e6

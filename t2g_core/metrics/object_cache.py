@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
-from trimesh.ray.ray_pyembree import RayMeshIntersector
 
+from t2g_core.geometry.inside import contains
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.metrics import validation
 from t2g_core.metrics.convex_decomposition import VHACD_RESOLUTION, ConvexDecomposition, convex_decomposition
@@ -50,11 +50,9 @@ class ObjectCache:
         return self._get(obj_mesh, "mesh", None, validation.object_trimesh, obj_mesh)
 
     def inside(self, obj_mesh: PartMesh, points: np.ndarray) -> np.ndarray:
-        """(N,) bool: which (N, 3) points (m) lie inside the object (Embree ray parity)."""
-        intersector = self._get(obj_mesh, "embree", None, RayMeshIntersector, self.mesh(obj_mesh))
-        if len(points) == 0:
-            return np.zeros(0, dtype=bool)
-        return np.asarray(intersector.contains_points(points), dtype=bool)
+        """(N,) bool: which (N, 3) points (m) lie inside the object (Embree ray parity; the cached
+        mesh keeps its ray accelerator)."""
+        return contains(self.mesh(obj_mesh), points)
 
     def proximity(self, obj_mesh: PartMesh, spacing_m: float = DEFAULT_SPACING_M) -> SurfaceProximity:
         """Distance-threshold tests against the object surface."""

@@ -11,9 +11,9 @@ import trimesh
 from tqdm import tqdm
 
 from t2g_core.errors import InputError
+from t2g_core.geometry.inside import contains
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.metrics import validation
-from t2g_core.metrics.inside import inside_closed_mesh
 from t2g_core.metrics.proximity import SurfaceProximity, in_bounds
 
 LABEL_THRESHOLD_M = 0.005
@@ -75,7 +75,7 @@ def contact_part_labels(
         near = np.flatnonzero(in_bounds(points, hand.min(axis=0), hand.max(axis=0), thr))
         if len(near) == 0:
             continue
-        contact = inside_closed_mesh(hand, faces, points[near])
+        contact = contains(trimesh.Trimesh(hand, faces, process=False), points[near])
         rest = np.flatnonzero(~contact)
         if len(rest):
             contact[rest] = SurfaceProximity(hand, faces).within(points[near[rest]], thr)

@@ -1,4 +1,5 @@
-"""Coerce and check the plain-array inputs of the metrics; bad input raises InputError."""
+"""Coerce and check the plain-array inputs of the metrics (hands, thresholds); objects are checked by
+``geometry.validate``. Bad input raises InputError."""
 from __future__ import annotations
 
 import numpy as np
@@ -6,6 +7,7 @@ import trimesh
 
 from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
+from t2g_core.geometry.validate import check_mesh
 
 
 def hand_vertices(hand_verts, name: str = "hand_verts") -> np.ndarray:
@@ -41,20 +43,11 @@ def hand_faces(faces, num_vertices: int, closed: bool = True) -> np.ndarray:
 
 
 def object_trimesh(obj_mesh: PartMesh) -> trimesh.Trimesh:
-    """The object as a watertight ``trimesh.Trimesh`` in metres (faces in their order)."""
+    """The object as a watertight ``trimesh.Trimesh`` in metres (faces in their order), checked as
+    every mesh is (``geometry.validate.check_mesh``)."""
     if not isinstance(obj_mesh, PartMesh):
         raise InputError(f"obj_mesh must be a t2g_core PartMesh, got {type(obj_mesh).__name__}")
-    verts = np.asarray(obj_mesh.vertices, dtype=np.float64)
-    faces = np.asarray(obj_mesh.faces)
-    if verts.ndim != 2 or verts.shape[1] != 3 or not np.isfinite(verts).all():
-        raise InputError("obj_mesh.vertices must be a finite (V, 3) array in metres")
-    shaped = faces.ndim == 2 and faces.shape[1] == 3 and len(faces) > 0
-    if not shaped or not 0 <= faces.min() <= faces.max() < len(verts):
-        raise InputError("obj_mesh.faces must be a non-empty (F, 3) array of valid vertex indices")
-    mesh = trimesh.Trimesh(verts, faces.astype(np.int64), process=False)
-    if not mesh.is_watertight:
-        raise InputError("obj_mesh is not watertight; the metrics need a closed object surface (repair it)")
-    return mesh
+    return check_mesh(obj_mesh, watertight=True).to_trimesh()
 
 
 def threshold(value: float, name: str) -> float:

@@ -5,7 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import trimesh
-from trimesh.ray.ray_pyembree import RayMeshIntersector
+
+from t2g_core.geometry.inside import contains
 
 DEFAULT_PITCH_M = 0.005  # the older references; newer ones use 0.001
 
@@ -45,6 +46,6 @@ def filled_voxels(mesh: trimesh.Trimesh, pitch_m: float) -> FilledVoxels:
     occupancy = np.asarray(grid.matrix, dtype=bool).copy()
     cells = np.argwhere(occupancy)
     origin = np.asarray(grid.transform)[:3, 3].copy()
-    outside = ~np.asarray(RayMeshIntersector(mesh).contains_points(origin + pitch_m * cells), dtype=bool)
+    outside = ~contains(mesh, origin + pitch_m * cells)
     occupancy[tuple(cells[outside].T)] = False
     return FilledVoxels(occupancy, origin, float(pitch_m))
