@@ -1,0 +1,71 @@
+"""Swept-volume check: the opening fingers and the approaching palm must not touch the object.
+
+Three boxes per grasp, in its grasp frame (x closing, z approach, metres):
+each finger from its pad at the grasp width out to its back at the
+pre-grasp opening (what it sweeps while closing, and where it stands before),
+over the finger's depth; the palm from its face back by its own depth plus
+the approach distance (what it sweeps coming in). A grasp collides when a
+cloud point lies in a box, or, with an object field, when a sample of a box
+lies deeper than ``INSIDE_TOLERANCE_M`` inside the object (a box buried in a
+solid holds no surface points).
+"""
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from t2g_core.gripper.config import GripperConfig
+from t2g_core.gripper.frames import to_grasp_frame
+from t2g_core.optim.object_field import SDF, ObjectField
+
+INSIDE_TOLERANCE_M = 0.003  # field samples shallower than this count as surface noise, not collision
+# Field samples per box along (x, y, z): fingers about every 5 mm, the palm about every 1 cm.
+FINGER_SAMPLES = (4, 5, 10)
+PALM_SAMPLES = (21, 7, 12)
+
+
+def gripper_boxes(widths: np.ndarray, config: GripperConfig = GripperConfig()) -> np.ndarray:
+    """(G, 3, 2, 3) boxes (lower, upper corner) in the grasp frame, m: thumb-side finger (-x),
+    other finger (+x), palm with its approach sweep, for grasp widths (G,) m."""
+    w = np.asarray(widths, dtype=np.float64)
+    half_open = 0.5 * config.opening(w)
+    half_w, t = 0.5 * w, config.finger_thickness
+    fy, tip, palm_face = 0.5 * config.finger_width, config.tip_z, -config.palm_offset
+    px, py, pz = config.palm_size
+    boxes = np.empty((len(w), 3, 2, 3))
+    zeros = np.zeros_like(w)
+    boxes[:, 0, 0] = np.stack([-half_open - t, zeros - fy, zeros + palm_face], -1)
+    boxes[:, 0, 1] = np.stack([-half_w, zeros + fy, zeros + tip], -1)
+    boxes[:, 1, 0] = np.stack([half_w, zeros - fy, zeros + palm_face], -1)
+    boxes[:, 1, 1] = np.stack([half_open + t, zeros + fy, zeros + tip], -1)
+    boxes[:, 2, 0] = [-0.5 * px, -0.5 * py, palm_face - pz - config.approach_distance]
+    boxes[:, 2, 1] = [0.5 * px, 0.5 * py, palm_face]
+    return boxes
+
+
+def collision_free(poses: np.ndarray, widths: np.ndarray, points: np.ndarray, field: ObjectField | None = None,
+                   config: GripperConfig = GripperConfig()) -> np.ndarray:
+    """(G,) bool: no cloud point (N, 3) m, and no part of the object ``field`` when given, lies in
+    the gripper's swept volume (``gripper_boxes``) at grasp frames (G, 4, 4) with widths (G,) m."""
+    poses = np.asarray(poses, dtype=np.float64)
+    boxes = gripper_boxes(widths, config)
+    rot, origin = poses[:, :3, :3], poses[:, :3, 3]
+    local = to_grasp_frame(poses, points)
+    inside = ((local[:, :, None] >= boxes[:, None, :, 0]) & (local[:, :, None] <= boxes[:, None, :, 1])).all(-1)
+    free = ~inside.any(axis=(1, 2))
+    if field is None or not free.any():
+        return free
+    samples = np.concatenate([_box_samples(boxes[:, 0], FINGER_SAMPLES), _box_samples(boxes[:, 1], FINGER_SAMPLES),
+                              _box_samples(boxes[:, 2], PALM_SAMPLES)], axis=1)       # (G, S, 3) grasp frame
+    world = np.einsum("gsj,gkj->gsk", samples, rot) + origin[:, None]
+    with torch.no_grad():
+        sdf = field.query(torch.as_tensor(world[free], dtype=field.grid.dtype, device=field.grid.device),
+                          channels=(SDF,))[..., 0]
+    free[free] = (sdf >= -INSIDE_TOLERANCE_M).all(-1).cpu().numpy()
+    return free
+
+
+def _box_samples(boxes: np.ndarray, counts: tuple[int, int, int]) -> np.ndarray:
+    """(G, S, 3) grid samples over boxes (G, 2, 3), ``counts`` per axis, corners included."""
+    u = np.stack(np.meshgrid(*[np.linspace(0.0, 1.0, c) for c in counts], indexing="ij"), -1).reshape(-1, 3)
+    return boxes[:, None, 0] + u[None] * (boxes[:, None, 1] - boxes[:, None, 0])

@@ -1,0 +1,224 @@
+"""Hand grasp -> parallel-jaw grasp: the thumb's contact against the other fingers' contact centroid.
+
+For each hand grasp (vertices and joints in the cloud's frame, metres): each
+fingertip's contact is the cloud point nearest to that finger's tip skin
+(the hand vertices nearer to its fingertip joint than to any other, within
+``TIP_RADIUS_M``; this needs only the joints, so any MANO-rigged hand works);
+a finger is in contact when that point is within ``contact_distance``. The
+closing axis x runs from the thumb's contact to the centroid of the other
+fingers' contacts, the centre is their midpoint, the approach z runs from the
+palm centre (wrist and the four knuckles) towards the centre, made
+orthogonal to x (a grasp without the thumb opposes the fingers to the palm).
+The jaws then close on the piece of the cloud the hand holds along that axis
+(``jaw_span``): the centre moves to its middle and the width is its extent
+plus a margin, at least the contact distance plus the margin. See
+``t2g_core.gripper`` for the pose convention.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from t2g_core.gripper.collision import collision_free
+from t2g_core.gripper.config import GripperConfig
+from t2g_core.gripper.frames import frames, to_grasp_frame
+from t2g_core.gripper.grasps import GripperGrasps
+from t2g_core.hand.base import DIGIT_JOINTS, FINGERS, TIP_JOINTS
+from t2g_core.optim.object_field import ObjectField
+
+TIP_RADIUS_M = 0.015  # a fingertip's skin: hand vertices this close to its tip joint (and nearest to it)
+_TIPS = [TIP_JOINTS[f] for f in FINGERS]
+_KNUCKLES = [DIGIT_JOINTS[f][0] for f in ("index", "middle", "ring", "little")]
+SPAN_BAND_M = 0.005  # the jaws' span counts cloud points this close to the closing line
+SPAN_GAP_M = 0.015  # along the closing line, a wider gap between cloud points separates two pieces
+_MIN_AXIS_M = 1e-4  # shorter contact pairs (one cloud point for both) take the fingertips' axis
+
+
+@dataclass
+class HandContacts:
+    """Contacts of G hand grasps with a cloud, metres in the cloud's frame.
+
+    points: (G, 5, 3) per finger (thumb, index, middle, ring, little), the cloud point nearest
+    to its tip skin. in_contact: (G, 5) bool, that point is within the contact distance.
+    tips: (G, 5, 3) fingertip joints. palm: (G, 3) palm centre. palm_normal: (G, 3) unit,
+    out of the palm (the side the fingers close towards).
+    """
+
+    points: np.ndarray
+    in_contact: np.ndarray
+    tips: np.ndarray
+    palm: np.ndarray
+    palm_normal: np.ndarray
+    forward: np.ndarray
+
+
+def hand_contacts(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray, *,
+                  contact_distance: float = GripperConfig.contact_distance,
+                  tree: cKDTree | None = None) -> HandContacts:
+    """Fingertip contacts of hands (vertices (G, V, 3), joints (G, 21, 3)) with a cloud (N, 3), all m."""
+    verts = np.asarray(vertices, dtype=np.float64)
+    joints = np.asarray(joints, dtype=np.float64)
+    pts = np.asarray(points, dtype=np.float64)
+    tree = cKDTree(pts) if tree is None else tree
+    g_count, n_fingers = len(verts), len(FINGERS)
+    tips = joints[:, _TIPS]                                                # (G, 5, 3)
+    to_tip = np.linalg.norm(verts[:, :, None] - tips[:, None], axis=-1)   # (G, V, 5)
+    finger = to_tip.argmin(-1)
+    g, v = np.nonzero(to_tip.min(-1) <= TIP_RADIUS_M)
+    f = finger[g, v]
+    dist, idx = tree.query(verts[g, v], workers=-1)
+    # per (grasp, finger): the skin vertex nearest to the cloud
+    key = g * n_fingers + f
+    order = np.lexsort((dist, key))
+    first = order[np.unique(key[order], return_index=True)[1]]
+    best_d = np.full(g_count * n_fingers, np.inf)
+    best_i = np.zeros(g_count * n_fingers, dtype=np.int64)
+    best_d[key[first]], best_i[key[first]] = dist[first], idx[first]
+    palm = np.concatenate([joints[:, :1], joints[:, _KNUCKLES]], axis=1).mean(1)
+    across = joints[:, DIGIT_JOINTS["index"][0]] - joints[:, DIGIT_JOINTS["little"][0]]
+    along = joints[:, DIGIT_JOINTS["middle"][0]] - joints[:, 0]
+    normal = _unit(np.cross(across, along))  # as hand.regions.palm_normal, per posed grasp
+    return HandContacts(points=pts[best_i].reshape(g_count, n_fingers, 3),
+                        in_contact=(best_d <= contact_distance).reshape(g_count, n_fingers),
+                        tips=tips, palm=palm, palm_normal=normal, forward=_unit(along))
+
+
+def gripper_from_contacts(contacts: HandContacts) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The hand's own grasp frames (G, 4, 4), contact pairs (G, 2, 3) m and has_pair (G,) bool.
+
+    The thumb's contact opposes the centroid of the other fingers' contacts (the pair); the
+    origin is their midpoint, z runs from the palm centre towards it and x from the thumb's
+    contact towards the fingers', made orthogonal to z. A grasp whose thumb does not touch (a
+    hook) opposes the fingers to the palm: x from the palm centre towards the fingers' centroid,
+    z along the hand's forward direction (wrist to middle knuckle), and both ends of its pair are
+    that centroid. has_pair: some finger other than the thumb touches; elsewhere all is NaN.
+    """
+    use = contacts.in_contact[:, 1:].astype(np.float64)                    # the non-thumb fingers
+    count = use.sum(1)
+    has_pair = count > 0
+    thumb = contacts.in_contact[:, 0]
+    others = (contacts.points[:, 1:] * use[..., None]).sum(1) / np.maximum(count, 1.0)[:, None]
+    near = np.where(thumb[:, None], contacts.points[:, 0], others)
+    centre = 0.5 * (near + others)
+    approach = _unit(np.where(thumb[:, None], centre - contacts.palm, contacts.forward))
+    closing = np.where(thumb[:, None], others - near, others - contacts.palm)
+    tip_axis = (contacts.tips[:, 1:] * use[..., None]).sum(1) / np.maximum(count, 1.0)[:, None] \
+        - contacts.tips[:, 0]
+    closing = np.where((np.linalg.norm(closing, axis=-1) >= _MIN_AXIS_M)[:, None], closing, tip_axis)
+    x = closing - (closing * approach).sum(-1, keepdims=True) * approach
+    # the closing axis along the approach (rare): the palm's across direction instead
+    x = _unit(np.where((np.linalg.norm(x, axis=-1) < 1e-3)[:, None], np.cross(contacts.palm_normal, approach), x))
+    poses = frames(x, np.cross(approach, x), approach, centre)
+    pairs = np.stack([near, others], axis=1)
+    poses[~has_pair], pairs[~has_pair] = np.nan, np.nan
+    return poses, pairs, has_pair
+
+
+def candidate_frames(base: np.ndarray, anchors: np.ndarray, config: GripperConfig = GripperConfig()) -> np.ndarray:
+    """(G, K, 4, 4) candidate grasp frames with origins at anchors (G, 3) m: base frames (G, 4, 4)
+    turned about their z by each of ``config.rotations_deg``, then their approach tilted about the
+    turned x by each of ``config.tilts_deg``; K = both counts multiplied, ordered by the sum of
+    the two angles' sizes (the base frame first)."""
+    rot, tilt = np.meshgrid(np.asarray(config.rotations_deg, dtype=np.float64),
+                            np.asarray(config.tilts_deg, dtype=np.float64), indexing="ij")
+    order = np.argsort(np.abs(rot).ravel() + np.abs(tilt).ravel(), kind="stable")
+    theta, alpha = np.deg2rad(rot.ravel()[order]), np.deg2rad(tilt.ravel()[order])
+    x0, y0, z0 = (base[:, None, :3, i] for i in range(3))
+    c, s = np.cos(theta)[None, :, None], np.sin(theta)[None, :, None]
+    x, y = c * x0 + s * y0, c * y0 - s * x0                                   # (G, K, 3)
+    ca, sa = np.cos(alpha)[None, :, None], np.sin(alpha)[None, :, None]
+    z = ca * z0 + sa * y
+    g, k = x.shape[:2]
+    origin = np.broadcast_to(anchors[:, None], x.shape)
+    flat = frames(x.reshape(-1, 3), np.cross(z, x).reshape(-1, 3), z.reshape(-1, 3), origin.reshape(-1, 3))
+    return flat.reshape(g, k, 4, 4)
+
+
+def jaw_span(poses: np.ndarray, lower: np.ndarray, upper: np.ndarray, points: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """Where the jaws close on the cloud along each grasp's closing axis: (lower, upper) x (G,) m in
+    the grasp frames (G, 4, 4), given the interval [lower, upper] (G,) m the hand's contacts span.
+
+    The cloud points near the closing line (|y| and |z| within ``SPAN_BAND_M``) form pieces along
+    x, split where they leave a gap wider than ``SPAN_GAP_M`` (a surface sample leaves the inside
+    of a solid empty, so thinner solids stay one piece); the span covers the contact interval and
+    every piece that reaches it (widened by ``SPAN_GAP_M``), so the jaws close on the piece the
+    hand holds and not on a part beyond a gap.
+    """
+    local = to_grasp_frame(poses, points)
+    lo = np.asarray(lower, dtype=np.float64)[:, None]
+    hi = np.asarray(upper, dtype=np.float64)[:, None]
+    line = (np.abs(local[..., 1]) <= SPAN_BAND_M) & (np.abs(local[..., 2]) <= SPAN_BAND_M)
+    xs = np.sort(np.where(line, local[..., 0], np.inf), axis=1)             # (G, N), inf off the line
+    gap = np.diff(xs, axis=1, prepend=-np.inf) > SPAN_GAP_M                 # a piece starts here
+    n = xs.shape[1]
+    idx = np.broadcast_to(np.arange(n), xs.shape)
+    first = np.maximum.accumulate(np.where(gap, idx, 0), axis=1)            # start of each point's piece
+    starts_after = np.concatenate([np.where(gap, idx, n)[:, 1:], np.full((len(xs), 1), n)], axis=1)
+    last = np.minimum.accumulate(starts_after[:, ::-1], axis=1)[:, ::-1] - 1  # end of each point's piece
+    piece_lo, piece_hi = np.take_along_axis(xs, first, 1), np.take_along_axis(xs, last, 1)
+    keep = np.isfinite(xs) & (piece_lo <= hi + SPAN_GAP_M) & (piece_hi >= lo - SPAN_GAP_M)
+    return (np.minimum(np.where(keep, xs, np.inf).min(1), lo[:, 0]),
+            np.maximum(np.where(keep, xs, -np.inf).max(1), hi[:, 0]))
+
+
+def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray, point_labels: np.ndarray,
+                   part_names: tuple[str, ...], part: str, field: ObjectField | None = None,
+                   config: GripperConfig = GripperConfig()) -> GripperGrasps:
+    """One gripper grasp per hand grasp (vertices (G, V, 3), joints (G, 21, 3) m) on a labelled cloud
+    (points (N, 3) m, point_labels (N,) into part_names); ``part`` is the part the prompt named.
+
+    From the hand's frame (``gripper_from_contacts``), its centre snapped to the nearest cloud point
+    of ``part``, the candidates of ``candidate_frames`` are tried in order; each one's origin moves
+    along x to the middle of its ``jaw_span`` and its width is that span plus
+    ``config.width_margin``. The first candidate that fits the gripper, whose centre's nearest
+    cloud point lies on ``part`` and whose swept volume is free (``collision_free``, with
+    ``field``'s signed distance when given) is the grasp; when none is, the unturned candidate
+    is returned with the reason. Same order as the input.
+    """
+    pts = np.asarray(points, dtype=np.float64)
+    labels = np.asarray(point_labels)
+    target = part_names.index(part) if part in part_names else -1
+    tree = cKDTree(pts)
+    contacts = hand_contacts(vertices, joints, pts, contact_distance=config.contact_distance, tree=tree)
+    base, pairs, has_pair = gripper_from_contacts(contacts)
+    g_count = len(base)
+    on_target = np.flatnonzero(labels == target)
+    idx = np.flatnonzero(has_pair)
+    poses = np.full((g_count, 4, 4), np.nan)
+    widths = np.full(g_count, np.nan)
+    on_part = np.zeros(g_count, dtype=bool)
+    code = np.where(has_pair, 1, 0)  # index into _FAILURES / ok, for the candidate reported
+    if len(idx) and len(on_target):
+        anchors = pts[on_target[cKDTree(pts[on_target]).query(base[idx, :3, 3], workers=-1)[1]]]
+        cand = candidate_frames(base[idx], anchors, config)                      # (M, K, 4, 4)
+        m, k = cand.shape[:2]
+        flat = cand.reshape(-1, 4, 4)
+        ends = np.einsum("mpj,mkj->mkp", pairs[idx] - anchors[:, None], cand[:, :, :3, 0]).reshape(-1, 2)
+        lo, hi = jaw_span(flat, np.minimum(ends.min(1), 0.0), np.maximum(ends.max(1), 0.0), pts)
+        flat[:, :3, 3] += 0.5 * (lo + hi)[:, None] * flat[:, :3, 0]
+        width = hi - lo + config.width_margin
+        fits = width <= config.max_width
+        part_ok = labels[tree.query(flat[:, :3, 3], workers=-1)[1]] == target
+        free = np.zeros(len(flat), dtype=bool)
+        test = fits & part_ok
+        if test.any():
+            free[test] = collision_free(flat[test], width[test], pts, field, config)
+        cand_code = np.select([~fits, ~part_ok, ~free], [2, 3, 4], 5).reshape(m, k)
+        pick = np.where((cand_code == 5).any(1), (cand_code == 5).argmax(1), 0)
+        chosen = np.arange(m) * k + pick
+        poses[idx], widths[idx], code[idx] = flat[chosen], width[chosen], cand_code[np.arange(m), pick]
+        on_part[idx] = part_ok[chosen]
+    elif len(idx):
+        code[idx] = 3  # the segmenter found no point of the named part
+    status = np.asarray(STATUSES_BY_CODE, dtype=object)[code]
+    return GripperGrasps(poses=poses, widths=widths, valid=status == "ok", status=status, on_part=on_part)
+
+
+STATUSES_BY_CODE = ("no_contact", "no_contact", "too_wide", "off_part", "collision", "ok")
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), 1e-12)
