@@ -11,7 +11,11 @@ Energy per grasp (all distances in metres):
 - penetration: squared depth of hand vertices inside the object field;
 - joint limits and self-collision from the hand model.
 Adamax over pose, shape and translation with their own learning rates (the
-paper's 1e-2, 1e-5, 1e-4).
+paper's 1e-2, 1e-5, 1e-4), written out over one packed (G, 61) parameter
+tensor with preallocated moments (the same updates as ``torch.optim.Adamax``).
+Each grasp stops on its own once its energy stops falling (``tolerance``):
+the batch is compacted to the grasps still moving, so converged grasps cost
+nothing more.
 """
 from __future__ import annotations
 
@@ -41,22 +45,38 @@ class OptimConfig:
     w_limit: float = 1.0
     w_self: float = 100.0
     w_prior: float = 0.05  # keeps the pose near the network's proposal
+    # A grasp stops when its energy fell by less than ``tolerance`` of itself over the last
+    # ``window`` iterations (0: every grasp runs all ``iterations``, the paper's budget).
+    tolerance: float = 0.0
+    window: int = 10
 
     def __post_init__(self) -> None:
         if self.mode not in OPT_MODES:
             raise ValueError(f"mode must be one of {OPT_MODES}, got {self.mode!r}")
         if self.iterations < 0:
             raise ValueError("iterations must be >= 0")
+        if not 0.0 <= self.tolerance < 1.0:
+            raise ValueError(f"tolerance must lie in [0, 1), got {self.tolerance}")
+        if self.window < 1:
+            raise ValueError(f"window must be >= 1, got {self.window}")
+
+    @property
+    def weights(self) -> dict[str, float]:
+        """The weight of each energy term in the total (``energy``'s keys but max_depth)."""
+        return {"contact": self.w_contact, "penetration": self.w_penetration, "limit": self.w_limit,
+                "self_collision": self.w_self, "prior": self.w_prior}
 
 
 @dataclass
 class OptimResult:
-    """Optimised parameters (G, 48), (G, 10), (G, 3) and the final energy terms (G,)."""
+    """Optimised parameters (G, 48), (G, 10), (G, 3), the final energy terms (G,) and the
+    iterations (G,) long each grasp ran before it converged or the budget ended."""
 
     pose: torch.Tensor
     betas: torch.Tensor
     transl: torch.Tensor
     losses: dict[str, torch.Tensor] = field(default_factory=dict)
+    iterations: torch.Tensor | None = None
 
 
 def tip_index(hand) -> torch.Tensor:
@@ -133,6 +153,50 @@ class _SurfaceTerms(torch.autograd.Function):
         return (g_vals.unsqueeze(1) * grads).sum(0), None, None, None, None
 
 
+def total_energy(terms: dict[str, torch.Tensor], cfg: OptimConfig) -> torch.Tensor:
+    """(G,) weighted sum of ``energy``'s terms: what the optimiser minimises per grasp."""
+    weights = cfg.weights
+    stacked = torch.stack([terms[k] for k in weights], 1)                       # (G, terms)
+    return stacked @ torch.tensor(list(weights.values()), dtype=stacked.dtype, device=stacked.device)
+
+
+POSE, BETAS, TRANSL = slice(0, 48), slice(48, 58), slice(58, 61)  # columns of the packed parameters
+ADAMAX_BETAS, ADAMAX_EPS = (0.9, 0.999), 1e-8  # torch.optim.Adamax's defaults
+
+
+class _Batch:
+    """The grasps still being optimised: packed parameters x (A, 61), their Adamax moments, what the
+    energy needs per grasp, and ``rows`` (A,) their indices in the whole batch. Leaves p, b, t are
+    views of x, so the in-place update moves them and autograd sees three plain leaves."""
+
+    def __init__(self, x, fingers, pose0, rows):
+        self.x, self.fingers, self.pose0, self.rows = x, fingers, pose0, rows
+        self.exp_avg, self.exp_inf = torch.zeros_like(x), torch.zeros_like(x)
+        self._leaves()
+
+    def _leaves(self) -> None:
+        self.p, self.b, self.t = (self.x[:, s].detach().requires_grad_(True) for s in (POSE, BETAS, TRANSL))
+
+    def keep(self, mask: torch.Tensor) -> None:
+        """Drop the rows where ``mask`` (A,) is False."""
+        idx = mask.nonzero().squeeze(1)
+        for name in ("x", "fingers", "pose0", "rows", "exp_avg", "exp_inf"):
+            setattr(self, name, getattr(self, name).index_select(0, idx))
+        self._leaves()
+
+    def step(self, neg_lr: torch.Tensor, step: int) -> None:
+        """One Adamax update of x from the leaves' gradients (``torch.optim.Adamax``'s arithmetic);
+        neg_lr (61,) is minus each column's learning rate."""
+        grad = torch.cat([self.p.grad, self.b.grad, self.t.grad], 1)
+        self.p.grad = self.b.grad = self.t.grad = None
+        beta1, beta2 = ADAMAX_BETAS
+        self.exp_avg.lerp_(grad, 1 - beta1)
+        torch.maximum(self.exp_inf.mul_(beta2), grad.abs_().add_(ADAMAX_EPS), out=self.exp_inf)
+        # Adamax adds -(lr / bias_correction) * exp_avg / exp_inf; that scalar, per column, in float
+        clr = (neg_lr.double() / (1 - beta1 ** step)).to(self.x.dtype)
+        self.x.addcdiv_(self.exp_avg * clr, self.exp_inf)
+
+
 def optimise_grasps(
     hand,
     pose: torch.Tensor,
@@ -146,29 +210,50 @@ def optimise_grasps(
 
     ``fingers`` (G, 5) is the finger-use vector of the generator (thumb..little).
     Returns new tensors; the inputs are not modified. ``mode="none"`` returns them unchanged.
+    With ``cfg.tolerance`` > 0 a grasp stops when its total energy fell by less than that share
+    over the last ``cfg.window`` iterations (checked every ``window`` iterations), keeping the
+    parameters it had then; the others go on, up to ``cfg.iterations``.
     """
     fingers = fingers.to(pose.dtype)
     tips = tip_index(hand)
     pose0 = pose.detach().clone()
-    p = pose.detach().clone().requires_grad_(True)
-    b = betas.detach().clone().requires_grad_(True)
-    t = transl.detach().clone().requires_grad_(True)
-    if cfg.mode == "none" or cfg.iterations == 0:
-        with torch.no_grad():
-            terms = energy(hand, p, b, t, fingers, obj, cfg, pose0, tips)
-        return OptimResult(p.detach(), b.detach(), t.detach(), {k: v.detach() for k, v in terms.items()})
-    opt = torch.optim.Adamax(
-        [{"params": [p], "lr": cfg.lr_pose}, {"params": [b], "lr": cfg.lr_betas}, {"params": [t], "lr": cfg.lr_transl}]
-    )
-    weights = {"contact": cfg.w_contact, "penetration": cfg.w_penetration, "limit": cfg.w_limit,
-               "self_collision": cfg.w_self, "prior": cfg.w_prior}
-    for _ in range(cfg.iterations):
-        opt.zero_grad(set_to_none=True)
-        terms = energy(hand, p, b, t, fingers, obj, cfg, pose0, tips)
-        # Sum over grasps: each grasp's gradient is independent of the others.
-        total = sum(weights[k] * terms[k].sum() for k in weights)
-        total.backward()
-        opt.step()
+    x = torch.cat([pose.detach(), betas.detach(), transl.detach()], 1).clone()   # (G, 61)
+    ran = torch.zeros(len(x), dtype=torch.long, device=x.device)
+    if cfg.mode != "none" and cfg.iterations > 0:
+        _descend(hand, x, fingers, pose0, obj, cfg, tips, ran)
+    p, b, t = x[:, POSE], x[:, BETAS], x[:, TRANSL]
     with torch.no_grad():
         terms = energy(hand, p, b, t, fingers, obj, cfg, pose0, tips)
-    return OptimResult(p.detach(), b.detach(), t.detach(), {k: v.detach() for k, v in terms.items()})
+    return OptimResult(p, b, t, {k: v.detach() for k, v in terms.items()}, ran)
+
+
+def _descend(hand, x, fingers, pose0, obj: ObjectField, cfg: OptimConfig, tips, ran) -> None:
+    """Adamax on x (G, 61) in place, per grasp until converged or ``cfg.iterations``; ``ran`` (G,)
+    receives each grasp's iteration count."""
+    batch = _Batch(x.clone(), fingers, pose0, torch.arange(len(x), device=x.device))
+    neg_lr = torch.cat([torch.full((n,), -lr, dtype=torch.float64, device=x.device) for n, lr in
+                        ((48, cfg.lr_pose), (10, cfg.lr_betas), (3, cfg.lr_transl))])
+    reference = None  # each active grasp's energy ``window`` iterations ago
+    for it in range(cfg.iterations):
+        terms = energy(hand, batch.p, batch.b, batch.t, batch.fingers, obj, cfg, batch.pose0, tips)
+        total = total_energy(terms, cfg)
+        moving = None
+        if cfg.tolerance > 0 and it % cfg.window == 0:
+            e = total.detach()
+            if reference is not None:
+                moving = (reference - e) > cfg.tolerance * reference
+                done = ~moving
+                # converged grasps keep the parameters their energy was measured at (before this step)
+                x[batch.rows[done]] = batch.x[done]
+                ran[batch.rows[done]] = it
+            reference = e
+        # Sum over grasps: each grasp's gradient is independent of the others.
+        total.sum().backward()
+        batch.step(neg_lr, it + 1)
+        if moving is not None and not bool(moving.all()):
+            if not bool(moving.any()):
+                return
+            batch.keep(moving)
+            reference = reference[moving]
+    x[batch.rows] = batch.x
+    ran[batch.rows] = cfg.iterations
