@@ -54,7 +54,7 @@ def _add_record(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("record", help="record topics into a new bag", description=(
         "Subscribe to TOPICS as they appear (type and QoS from the graph) and write the raw "
         "messages into the new bag folder BAG, until --duration, --max-messages or Ctrl-C. What arrived "
-        "is flushed to disk every half second: if the recorder is killed, 't2g bag reindex BAG' makes the "
+        "is flushed to disk four times a second: if the recorder is killed, 't2g bag reindex BAG' makes the "
         "bag readable with all but the last second."
     ))
     p.add_argument("--topics", nargs="+", required=True, metavar="T", help="topic names to record")

@@ -34,7 +34,7 @@ STORAGES = {"mcap": StoragePlugin.MCAP, "sqlite3": StoragePlugin.SQLITE3}
 #: rosbag2 metadata version 9: what Jazzy's ros2 bag writes (QoS enums as names).
 BAG_VERSION = 9
 #: Seconds between flushes to disk: a killed recorder loses less than this plus one spin (0.1 s).
-FLUSH_PERIOD_S = 0.5
+FLUSH_PERIOD_S = 0.25
 # Graph polls for topics not yet subscribed, seconds.
 _DISCOVERY_PERIOD_S = 0.1
 

@@ -54,6 +54,16 @@ class Graph:
                 raise AssertionError(f"{name} did not log {text!r} in {timeout} s:\n{self.log(name)}")
             time.sleep(0.05)
 
+    def wait_until(self, condition, what: str, timeout: float = 30.0, period: float = 0.05):
+        """Poll ``condition()`` until it returns something truthy (returned) or ``timeout`` s pass."""
+        deadline = time.monotonic() + timeout
+        while not (value := condition()):
+            if time.monotonic() > deadline:
+                logs = "\n".join(f"--- {p.name}:\n{self.log(p.name)}" for p in self.procs)
+                raise AssertionError(f"not within {timeout} s: {what}\n{logs}")
+            time.sleep(period)
+        return value
+
     def finish(self, proc: subprocess.Popen, timeout: float = 30.0) -> int:
         try:
             return proc.wait(timeout)
