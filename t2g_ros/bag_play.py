@@ -103,7 +103,9 @@ def _open(bag: Path) -> Reader:
         reader = Reader(bag)
         reader.open()
     except (ReaderError, OSError) as exc:
-        raise InputError(f"cannot read the bag {bag}: {exc}") from None
+        died = bag.is_dir() and not (bag / "metadata.yaml").exists()
+        hint = f"; if its recorder died, run: t2g bag reindex {bag}" if died else ""
+        raise InputError(f"cannot read the bag {bag}: {exc}{hint}") from None
     return reader
 
 

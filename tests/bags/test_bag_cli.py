@@ -58,7 +58,17 @@ def test_record_rejects_invalid_topic_name(tmp_path, capsys):
 
 def test_play_reports_unreadable_bag(tmp_path, capsys):
     code, err = _run(capsys, "play", tmp_path / "missing")
-    assert code == 2 and "cannot read the bag" in err
+    assert code == 2 and "cannot read the bag" in err and "reindex" not in err
+    (tmp_path / "killed").mkdir()
+    (tmp_path / "killed" / "killed.mcap").write_bytes(b"\x89MCAP0\r\n")
+    code, err = _run(capsys, "play", tmp_path / "killed")
+    assert code == 2 and f"if its recorder died, run: t2g bag reindex {tmp_path / 'killed'}" in err
+
+
+def test_reindex_and_info_subcommands_are_registered():
+    parser = build_parser()
+    assert parser.parse_args(["bag", "reindex", "b", "--json", "-"]).json == "-"
+    assert parser.parse_args(["bag", "info", "b"]).bag == "b"
 
 
 @pytest.mark.parametrize(
