@@ -67,6 +67,22 @@ def flatten_y(solid: Manifold, factor: float, z_flat: float, z_round: float) -> 
     return solid.warp_batch(warp)
 
 
+def squarish(solid: Manifold, power: float, z_square: float, z_round: float) -> Manifold:
+    """Make a solid of revolution about +z square-sectioned below ``z_square``, easing back to round
+    at ``z_round`` (metres, z_square < z_round): radii scale to a superellipse of exponent ``power``
+    (2 = circle, larger = squarer) whose sides stay where the circle touched x and y."""
+    def warp(v: np.ndarray) -> np.ndarray:
+        t = np.clip((v[:, 2] - z_square) / (z_round - z_square), 0.0, 1.0)
+        n = power + (2.0 - power) * t * t * (3 - 2 * t)  # smoothstep blend of the exponent
+        theta = np.arctan2(v[:, 1], v[:, 0])
+        k = (np.abs(np.cos(theta)) ** n + np.abs(np.sin(theta)) ** n) ** (-1.0 / n)
+        out = v.copy()
+        out[:, :2] *= k[:, None]
+        return out
+
+    return solid.warp_batch(warp)
+
+
 def radial_ribs(solid: Manifold, count: int, depth: float, z0: float, z1: float) -> Manifold:
     """Cut ``count`` rounded flutes of relative ``depth`` into a solid of revolution about +z.
 
