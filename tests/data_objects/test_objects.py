@@ -133,7 +133,8 @@ def test_every_scissors_loop_leaves_room_for_a_finger(family):
 FAMILY_CASES = [(c, f) for c in list_categories() for f in object_spec(c).families]
 
 
-DIVERSE = ("mug", "bottle", "knife", "scissors", "hammer", "frying_pan", "screwdriver", "pump_dispenser")  # categories with their families in place
+DIVERSE = ("mug", "bottle", "knife", "scissors", "hammer", "frying_pan", "screwdriver", "pump_dispenser",
+           "wine_glass")  # categories with their families in place
 
 
 @pytest.mark.parametrize("category", DIVERSE)

@@ -1,9 +1,11 @@
 """Wine glass: a hollow bowl on a thin stem standing on a round base (foot).
 
-Frame: standing upright on z = 0, axis on +z, opening at the top. Sizes:
-overall height 15-22 cm, foot 6-8.4 cm across and 3-5 mm thick at its rim,
-stem 4-9 cm long and 7-12 mm across, bowl 2.5-3.5 mm thick walls. Bowl
-shapes: tulip, balloon, flute and coupe.
+Frame: standing upright on z = 0, axis on +z, opening at the top. Families by
+bowl (overall height): ``tulip`` (red and white wine, 16-23 cm), ``balloon``
+(a wide round bowl, 17-24 cm), ``flute`` (a tall narrow bowl, 19-26 cm) and
+``coupe`` (a wide shallow bowl, 12-17 cm). Each draws a straight, knopped or
+tapering stem, 4-12 cm long and 7-12 mm across, on a flat or domed foot
+5.6-9 cm across and 3-5 mm thick at its rim; bowl walls 2.5-3.5 mm.
 """
 from __future__ import annotations
 
@@ -13,16 +15,16 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import hollow_revolve, pchip, revolve
 from t2g_core.geometry.part_mesh import PartMesh
 
-FAMILIES = ("classic",)
-EXTENTS = {"z": (0.15, 0.22)}  # overall height
+FAMILIES = ("tulip", "balloon", "flute", "coupe")
+EXTENTS = {"z": (0.12, 0.26)}  # overall height
 
-# shape -> ranges of (rim radius, widest radius, height of the widest point as a share of the bowl,
-#           bowl height), metres
+# family -> ranges of (rim radius, widest radius, height of the widest point as a share of the bowl,
+#            bowl height, overall height), metres
 BOWLS = {
-    "tulip": ((0.028, 0.034), (0.036, 0.044), (0.35, 0.5), (0.08, 0.11)),
-    "balloon": ((0.030, 0.036), (0.042, 0.050), (0.4, 0.5), (0.09, 0.12)),
-    "flute": ((0.022, 0.026), (0.024, 0.029), (0.5, 0.7), (0.10, 0.13)),
-    "coupe": ((0.045, 0.055), (0.046, 0.056), (0.75, 0.9), (0.04, 0.06)),
+    "tulip": ((0.028, 0.034), (0.036, 0.044), (0.35, 0.5), (0.08, 0.11), (0.16, 0.23)),
+    "balloon": ((0.030, 0.036), (0.042, 0.050), (0.4, 0.5), (0.09, 0.12), (0.17, 0.24)),
+    "flute": ((0.022, 0.026), (0.024, 0.029), (0.5, 0.7), (0.10, 0.13), (0.19, 0.26)),
+    "coupe": ((0.045, 0.055), (0.046, 0.056), (0.75, 0.9), (0.04, 0.06), (0.12, 0.17)),
 }
 
 
@@ -42,23 +44,25 @@ def bowl_profile(z0: float, height: float, rim: float, widest: float, at: float,
 
 
 def generate(rng: np.random.Generator, family: str) -> PartMesh:
-    """One random wine glass (metres, frame above)."""
-    total = rng.uniform(*EXTENTS["z"])
-    foot_r = rng.uniform(0.03, 0.042)
+    """One random wine glass of ``family`` (metres, frame above)."""
+    rim, widest, at, bowl_h, total = (rng.uniform(*r) for r in BOWLS[family])
+    foot_r = float(np.clip(rng.uniform(0.75, 0.95) * max(widest, rim), 0.028, 0.045))
     foot_t = rng.uniform(0.003, 0.005)
-    dome = rng.uniform(0.004, 0.010)
+    dome = rng.uniform(0.002, 0.012)
     stem_r = rng.uniform(0.0035, 0.006)
-    rim, widest, at, bowl_h = (rng.uniform(*r) for r in BOWLS[rng.choice(list(BOWLS))])
     foot_top = foot_t + dome
-    stem_len = float(np.clip(total - foot_top - bowl_h, 0.04, 0.11))
+    stem_len = float(np.clip(total - foot_top - bowl_h, 0.04, 0.12))
     bowl_z0 = foot_top + stem_len
     wall = rng.uniform(0.0025, 0.0035)
 
     foot = revolve(np.array([[0.0, foot_r - 0.0015], [0.5 * foot_t, foot_r], [foot_t, foot_r - 0.0015],
                              [foot_t + 0.3 * dome, 0.45 * foot_r], [foot_top, 1.6 * stem_r]]), 64)
-    knop = rng.uniform(1.0, 1.35)  # some stems swell in the middle
-    stem = revolve(pchip(np.array([[foot_top - 0.002, stem_r * 1.1], [foot_top + 0.5 * stem_len, stem_r * knop],
-                                   [bowl_z0 + 0.004, stem_r * 1.1]]), 16), 32)
+    style = rng.choice(["straight", "knop", "tapering"])
+    knop = rng.uniform(1.2, 1.45) if style == "knop" else 1.0  # a swelling along the stem
+    low, high = (1.25, 0.85) if style == "tapering" else (1.1, 1.1)
+    stem = revolve(pchip(np.array([[foot_top - 0.002, stem_r * low],
+                                   [foot_top + rng.uniform(0.3, 0.6) * stem_len, stem_r * knop],
+                                   [bowl_z0 + 0.004, stem_r * high]]), 24), 32)
     prof = bowl_profile(bowl_z0, total - bowl_z0, rim, max(widest, rim), at, stem_r)
     outer, cavity = hollow_revolve(prof, wall,
                                    bottom=rng.uniform(0.006, 0.012), segments=64)
