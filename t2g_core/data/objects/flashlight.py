@@ -1,8 +1,12 @@
-"""Flashlight (torch): a cylindrical body and a wider head with a recessed lens.
+"""Flashlight (torch): a cylindrical body and a head with a recessed lens; families by size and head.
 
 Frame: tail at z = 0, lens at the top (+z), axis on z; a side switch, when
-present, is on +x. Sizes: overall length 12-25 cm, body 2.2-3.8 cm across,
-head up to 7 cm across and 3-6 cm long.
+present, is on +x. Families (overall length; body diameter; head):
+
+- ``penlight``: 12-16 cm; 1.2-1.6 cm; a head as slim as the body, its nose tapered.
+- ``tactical``: 10-18 cm; 2.2-3 cm; a head 5-25 % wider, often with cooling fins.
+- ``maglite``: 22-38 cm; 3-4 cm; a flared head 1.4-1.9x the body, a knurled grip.
+- ``lantern``: 14-22 cm; 3-4 cm; a large bell head 6-9 cm across, 5-7 cm long.
 """
 from __future__ import annotations
 
@@ -13,29 +17,37 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import pchip, radial_ribs, revolve
 from t2g_core.geometry.part_mesh import PartMesh
 
-FAMILIES = ("classic",)
-EXTENTS = {"z": (0.12, 0.25)}  # overall length
+FAMILIES = ("penlight", "tactical", "maglite", "lantern")
+EXTENTS = {"z": (0.10, 0.38)}  # overall length
+# family -> ranges of (overall length, body radius, head radius / body radius, head length), metres
+SIZES = {
+    "penlight": ((0.12, 0.16), (0.006, 0.008), (1.0, 1.08), (0.02, 0.03)),
+    "tactical": ((0.10, 0.18), (0.011, 0.015), (1.05, 1.25), (0.03, 0.05)),
+    "maglite": ((0.22, 0.38), (0.015, 0.02), (1.4, 1.9), (0.05, 0.07)),
+    "lantern": ((0.14, 0.22), (0.015, 0.02), (1.9, 2.6), (0.05, 0.07)),
+}
 
 
 def generate(rng: np.random.Generator, family: str) -> PartMesh:
-    """One random flashlight (metres, frame above)."""
-    total = rng.uniform(*EXTENTS["z"])
-    body_r = rng.uniform(0.011, 0.019)
-    flared = rng.random() < 0.5  # lantern-style bell, else a tactical head barely wider than the body
-    head_r = rng.uniform(1.4 * body_r, min(0.035, 2.2 * body_r)) if flared else rng.uniform(1.05, 1.25) * body_r
-    head_len = rng.uniform(0.03, 0.06)
+    """One random flashlight of ``family`` (metres, frame above)."""
+    lengths, radii, head_scale, head_lens = SIZES[family]
+    total = rng.uniform(*lengths)
+    body_r = rng.uniform(*radii)
+    head_r = min(rng.uniform(*head_scale) * body_r, 0.045)
+    head_len = rng.uniform(*head_lens)
     body_len = total - head_len
+    flared = family in ("maglite", "lantern")
 
-    tail = rng.uniform(0.002, 0.004)
+    tail = min(rng.uniform(0.002, 0.004), 0.3 * body_r)
     z = np.linspace(tail, body_len + 0.01, int(body_len / 0.0025))
     r = np.full_like(z, body_r)
-    if rng.random() < 0.6:  # grip grooves around the middle of the body
+    if family != "penlight" and rng.random() < 0.7:  # grip grooves around the middle of the body
         band = (z > 0.25 * body_len) & (z < 0.7 * body_len)
-        period = rng.uniform(0.012, 0.018)
+        period = rng.uniform(0.004, 0.006) if family == "maglite" else rng.uniform(0.012, 0.018)
         r[band] -= rng.uniform(0.0006, 0.0012) * (np.sin((z[band] - 0.25 * body_len) * np.pi / period) ** 2)
     prof = np.concatenate([[[0.0, body_r - tail]], np.stack([z, r], axis=1)])
     body = revolve(prof, 64)
-    if rng.random() < 0.5:  # rubber switch on the side
+    if family != "penlight" and rng.random() < 0.5:  # rubber switch on the side
         switch_z = rng.uniform(0.55, 0.8) * body_len
         switch = Manifold.sphere(rng.uniform(0.004, 0.006), 24).scale((0.6, 1.0, 1.4)) \
             .translate((body_r - 0.0005, 0.0, switch_z))
@@ -43,15 +55,19 @@ def generate(rng: np.random.Generator, family: str) -> PartMesh:
 
     z0 = body_len - 0.008
     lens_depth = rng.uniform(0.002, 0.005)
-    bezel = rng.uniform(0.002, 0.004)
-    head_knots = np.array([[0.0, body_r], [0.15, body_r * 1.02], [0.6 if flared else 0.3, head_r],
-                           [1.0, head_r]])
+    bezel = min(rng.uniform(0.002, 0.004), 0.3 * head_r)
+    if family == "penlight":  # the nose narrows to the lens
+        head_knots = np.array([[0.0, body_r], [0.5, head_r], [1.0, 0.75 * head_r]])
+    else:
+        head_knots = np.array([[0.0, body_r], [0.15, body_r * 1.02], [0.6 if flared else 0.3, head_r],
+                               [1.0, head_r]])
     head_prof = pchip(head_knots, 24)
     head_prof[:, 0] = z0 + head_prof[:, 0] * (total - z0)
     head = revolve(head_prof, 64)
-    if rng.random() < 0.4 and not flared:  # cooling fins on tactical heads
+    if family == "tactical" and rng.random() < 0.6:  # cooling fins
         head = radial_ribs(head, 8, 0.06, z0 + 0.3 * (total - z0), total - bezel)
-    lens = Manifold.cylinder(lens_depth + 0.01, head_r - bezel, -1.0, 64).translate((0.0, 0.0, total - lens_depth))
+    lens_r = head_prof[-1, 1] - bezel
+    lens = Manifold.cylinder(lens_depth + 0.01, lens_r, -1.0, 64).translate((0.0, 0.0, total - lens_depth))
 
     asm = PartAssembler("flashlight")
     solid = asm.tag("body", body) + asm.tag("head", head) - asm.tag("head", lens)
