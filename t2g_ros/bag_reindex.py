@@ -96,16 +96,15 @@ def reindex(bag: str | Path) -> ReindexSummary:
     summary = ReindexSummary(bag=str(bag), storage=storage, files=[f.name for f in files])
     stats = []
     for path in files:
-        if storage == "mcap":
-            try:
-                stats.append(_mcap_stats(path))
-                continue
-            except (ReaderError, OSError):  # no valid footer (OSError: shorter than one)
-                summary.dropped_bytes += _recover_mcap(path)
-                summary.recovered_files.append(path.name)
-            stats.append(_mcap_stats(path))
-        else:
+        if storage == "sqlite3":
             stats.append(_sqlite_stats(path))
+            continue
+        try:
+            stats.append(_stats(McapReader(path)))
+        except (ReaderError, OSError):  # no valid footer (OSError: shorter than one)
+            summary.dropped_bytes += _recover_mcap(path)
+            summary.recovered_files.append(path.name)
+            stats.append(_stats(McapReader(path)))
     metadata = _metadata(storage, stats)
     _write_yaml(bag / "metadata.yaml", {"rosbag2_bagfile_information": metadata})
     with Reader(bag):  # rosbags opens the metadata and every storage file
@@ -132,14 +131,14 @@ def _storage_files(bag: Path) -> list[Path]:
     return sorted(files, key=lambda p: [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", p.name)])
 
 
-def _mcap_stats(path: Path) -> _FileStats:
-    """Connections and counts of a complete mcap file (raises ReaderError if it has no valid footer)."""
-    reader = McapReader(path)
+def _stats(reader: McapReader | Sqlite3Reader) -> _FileStats:
+    """Connections and counts of one storage file, read by its rosbags reader."""
     reader.open()
     try:
         meta = reader.metadata
         count = meta.message_count
-        return _FileStats(path, list(reader.connections), meta.start_time if count else 0,
+        # rosbags' end time is exclusive.
+        return _FileStats(Path(reader.path), list(reader.connections), meta.start_time if count else 0,
                           meta.end_time - 1 if count else 0, count)
     finally:
         reader.close()
@@ -156,18 +155,10 @@ def _sqlite_stats(path: Path) -> _FileStats:
         raise InputError(f"{path} is not a readable sqlite3 database ({exc}); is it still being recorded?") from None
     if check != "ok":
         raise InputError(f"{path} is damaged (sqlite quick_check: {check})")
-    reader = Sqlite3Reader(path)
     try:
-        reader.open()
+        return _stats(Sqlite3Reader(path))
     except ReaderError as exc:
         raise InputError(f"{path}: {exc} (its recorder died before creating the bag's tables?)") from None
-    try:
-        meta = reader.metadata
-        count = meta.message_count
-        return _FileStats(path, list(reader.connections), meta.start_time if count else 0,
-                          meta.end_time - 1 if count else 0, count)
-    finally:
-        reader.close()
 
 
 def _records(bio: BinaryIO, end: int) -> Iterator[tuple[int, bytes]]:

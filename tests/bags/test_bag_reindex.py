@@ -161,6 +161,12 @@ def _not_mcap(tmp_path: Path) -> Path:
     return tmp_path / "fake"
 
 
+def _not_sqlite(tmp_path: Path) -> Path:
+    (tmp_path / "fake").mkdir()
+    (tmp_path / "fake" / "fake.db3").write_bytes(b"not a database, just text" * 100)
+    return tmp_path / "fake"
+
+
 def _header_only(tmp_path: Path) -> Path:
     bag = _Bag(tmp_path / "live", "mcap")
     bag.writer.storage.bio.flush()  # the file header, but no chunk yet
@@ -177,6 +183,7 @@ def _header_only(tmp_path: Path) -> Path:
         (_empty, "is empty: its recorder died before writing anything"),
         (_mixed, "holds both .db3 and .mcap files"),
         (_not_mcap, "is not an mcap file"),
+        (_not_sqlite, "is not a readable sqlite3 database"),
         (_header_only, "no complete channel record"),
     ],
 )
