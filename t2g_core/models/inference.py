@@ -79,11 +79,12 @@ def generate_grasps(
     normals=None,
     seed: int | None = None,
     steps: int | None = None,
+    eta: float = 0.0,
     hand=None,
 ) -> np.ndarray:
     """``num`` grasp vectors (num, 66) float32 for ``prompt`` on a cloud (N, 3) m, in the input frame,
     finger-use dims thresholded to {0, 1}. Works for TextGraspDiff and the CVAE; ``steps``
-    (diffusion only) respaces the reverse process. Deterministic for a ``seed``.
+    and ``eta`` (diffusion only: ``sampler.sample``) set the reverse process. Deterministic for a ``seed``.
 
     A model with ``canonical_frame`` samples in the cloud's canonical frame; turning its grasps
     back needs ``hand`` (the hand model the grasps are for: its root joint depends on the betas).
@@ -106,7 +107,7 @@ def generate_grasps(
     generator = None if seed is None else torch.Generator(device=device).manual_seed(int(seed))
     cond = model.encode(pts, text_encoder.encode([prompt]).to(device), normals=nrm)
     if model.kind == "diffusion":
-        g = sampler.sample(model, cond, num, generator=generator, steps=steps)
+        g = sampler.sample(model, cond, num, generator=generator, steps=steps, eta=eta)
     else:
         g = model.sample(cond, num, generator=generator)
     g = g.double().cpu().numpy()

@@ -16,9 +16,7 @@ from t2g_core.models.text_encoder import TextBatch
 
 
 def default_denoiser() -> TransformerConfig:
-    """4 grasp tokens and 3 layers: 0.65 s instead of 1.33 s for 100 steps x 20 grasps here (8 tokens,
-    4 layers). Trained alike (small build, 60 epochs): val loss 0.620 vs 0.609; on 10 test objects x 2
-    parts, optimised, part accuracy 56.0 vs 53.7 %, penetration 0.33 vs 0.34 cm."""
+    """The shipped denoiser's size: 4 grasp tokens and 3 layers (the model card gives its cost and accuracy)."""
     return TransformerConfig(num_tokens=4, layers=3)
 
 

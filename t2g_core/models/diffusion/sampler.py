@@ -1,20 +1,26 @@
 """Reverse diffusion: joins the schedule and the network to draw grasps for one condition.
 
-Deterministic for a seeded ``torch.Generator`` on the device the model runs on
-(CPU or CUDA). Fewer ``steps`` than the schedule's T respace it (x0-prediction
-makes every kept step a posterior draw); the default is all T steps. Fewer
-steps under-disperse: with an exact predictor on unit-Gaussian data the
-samples' std is 0.96 / 0.86 / 0.72 of the data's at 100 / 25 / 10 steps
-(eta = 0, DDIM: 0.98 / 0.93 / 0.81).
+The network predicts g0 (x0-prediction), so any subset of the trained T
+timesteps is a valid sampling chain without retraining: ``steps`` < T
+respaces the schedule (``DiffusionSchedule.respaced``) and every kept step
+goes through the posterior given the predicted g0. ``eta`` picks the step's
+noise (Song et al. 2021): 0, the default, is deterministic DDIM (the chain is
+a fixed function of the initial noise); 1 with all T steps is the paper's
+DDPM sampler. Fewer steps make the samples slightly less spread than the
+data (tests/models/test_sampler.py measures it on Gaussian data).
+Deterministic for a seeded ``torch.Generator`` on the device the model runs
+on (CPU or CUDA).
 """
 from __future__ import annotations
 
+import numpy as np
 import torch
 
 from t2g_core.domain.schema import GRASP_DIM
+from t2g_core.errors import InputError
 from t2g_core.models.blocks import condition_index
 from t2g_core.models.diffusion.model import TextGraspDiff
-from t2g_core.models.diffusion.schedule import DiffusionSchedule
+from t2g_core.models.diffusion.schedule import DiffusionSchedule, ScheduleConfig
 
 
 @torch.no_grad()
@@ -25,27 +31,38 @@ def sample(
     *,
     generator: torch.Generator | None = None,
     steps: int | None = None,
-    eta: float = 1.0,
+    eta: float = 0.0,
 ) -> torch.Tensor:
     """Draw ``num`` grasps for one condition.
 
     cond: (1, M, C) condition tokens (``model.encode``), or (num, M, C).
-    steps: network calls (default: the schedule's T, as the paper).
-    eta: 1 = DDPM posterior sampling, 0 = deterministic DDIM.
+    steps: network calls, 1 .. T (default: the schedule's T).
+    eta: 0 = deterministic DDIM (default), 1 = DDPM posterior sampling, in between DDIM's family.
     -> (num, 66) grasp vectors in raw units (denormalised) in the frame of the
     encoded cloud; finger dims are continuous (threshold them with
-    ``grasp_codec.binarize_fingers``).
+    ``grasp_codec.binarize_fingers``). Bad ``steps`` or ``eta``: InputError.
     """
     if num < 1:
         raise ValueError(f"num must be >= 1, got {num}")
-    schedule = DiffusionSchedule.from_config(model.cfg.schedule)
-    if steps is not None and steps != len(schedule):
-        schedule = schedule.respaced(steps)
+    schedule = sampling_schedule(model.cfg.schedule, steps, eta)
     denoise = prepare_denoiser(model, cond, schedule.timesteps, condition_index(cond, num))
     g = torch.randn(num, GRASP_DIM, generator=generator, device=cond.device, dtype=cond.dtype)
     for i in reversed(range(len(schedule))):
         g = schedule.step(denoise(g, i), i, g, generator=generator, eta=eta)
     return model.normalizer.denormalize(g)
+
+
+def sampling_schedule(cfg: ScheduleConfig, steps: int | None = None, eta: float = 0.0) -> DiffusionSchedule:
+    """The schedule a sampler with ``steps`` network calls walks (None: all T of ``cfg``), after checking
+    ``steps`` (an integer in 1 .. T) and ``eta`` (a number in [0, 1]); InputError saying what to pass."""
+    t = int(cfg.timesteps)
+    if steps is not None and (isinstance(steps, bool) or not isinstance(steps, (int, np.integer))
+                              or not 1 <= int(steps) <= t):
+        raise InputError(f"diffusion steps must be an integer from 1 to {t} (the model's T), got {steps!r}")
+    if isinstance(eta, bool) or not isinstance(eta, (int, float, np.floating)) or not 0.0 <= float(eta) <= 1.0:
+        raise InputError(f"eta must be a number from 0 (deterministic DDIM) to 1 (DDPM), got {eta!r}")
+    schedule = DiffusionSchedule.from_config(cfg)
+    return schedule if steps is None or int(steps) == t else schedule.respaced(int(steps))
 
 
 def prepare_denoiser(model, cond: torch.Tensor, timesteps: torch.Tensor, cond_index: torch.Tensor | None = None):

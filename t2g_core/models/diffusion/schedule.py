@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import torch
 
+from t2g_core.errors import InputError
+
 
 @dataclass
 class ScheduleConfig:
@@ -73,7 +75,7 @@ class DiffusionSchedule:
         """A schedule keeping ``steps`` evenly spaced steps (always the first and the last)."""
         n = len(self)
         if not 1 <= steps <= n:
-            raise ValueError(f"steps must be between 1 and {n}, got {steps}")
+            raise InputError(f"steps must be an integer from 1 to {n}, got {steps}")
         keep = torch.linspace(0, n - 1, steps, dtype=torch.float64).round().long().unique()
         return DiffusionSchedule(self.timesteps[keep], self.alphas_cumprod[keep])
 
