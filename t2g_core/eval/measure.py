@@ -7,6 +7,8 @@ import numpy as np
 
 from t2g_core import metrics
 from t2g_core.eval.objects import EvalObject
+from t2g_core.gripper import gripper_grasps
+from t2g_core.optim import build_object_field
 
 
 @dataclass
@@ -14,7 +16,9 @@ class PerGrasp:
     """Metric arrays of G grasps (canonical object frame).
 
     pd_cm, siv_cm3, sd_cm (G,) float; pred_parts / target_parts (G,) int part
-    indices (-1: no contact); in_contact (G,) bool; joints (G, 21, 3) m.
+    indices (-1: no contact); in_contact (G,) bool; joints (G, 21, 3) m;
+    gripper_valid (G,) bool: a valid gripper grasp closing on the named part (by the dataset's
+    labels); gripper_held (G,) bool: that gripper grasp held the object in the gripper simulation.
     """
 
     pd_cm: np.ndarray
@@ -24,6 +28,8 @@ class PerGrasp:
     target_parts: np.ndarray
     in_contact: np.ndarray
     joints: np.ndarray
+    gripper_valid: np.ndarray
+    gripper_held: np.ndarray
 
     def __len__(self) -> int:
         return len(self.pd_cm)
@@ -38,7 +44,10 @@ def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_
     """Every metric of G grasps on ``obj``: vertices (G, V, 3) m and joints (G, 21, 3) m in the
     object's canonical frame, faces (F, 3) of the closed hand surface, target_parts (G,) the part
     index each prompt named. Part labels come from the contact labeller on the dataset's labelled
-    surface points (the rule that labelled the training grasps)."""
+    surface points (the rule that labelled the training grasps). Gripper grasps come from the
+    hands on those labelled points (``t2g_core.gripper``) and are held or not by
+    ``metrics.gripper_hold`` at the object's mass, gravity along -z."""
+    valid, held = gripper_checks(vertices, joints, target_parts, obj, cache)
     return PerGrasp(
         pd_cm=metrics.penetration_depth_cm(vertices, obj.mesh, cache=cache),
         siv_cm3=metrics.solid_intersection_volume_cm3(vertices, faces, obj.mesh, cache=cache),
@@ -47,7 +56,28 @@ def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_
         target_parts=np.asarray(target_parts, dtype=np.int64),
         in_contact=metrics.grasp_in_contact(vertices, obj.mesh, cache=cache),
         joints=np.asarray(joints, dtype=np.float64),
+        gripper_valid=valid,
+        gripper_held=held,
     )
+
+
+def gripper_checks(vertices: np.ndarray, joints: np.ndarray, target_parts: np.ndarray, obj: EvalObject,
+                   cache: metrics.ObjectCache) -> tuple[np.ndarray, np.ndarray]:
+    """(valid (G,), held (G,)) bool of the gripper grasps made from G hand grasps (canonical frame, m)
+    on ``obj``'s labelled points, each aimed at its target part index; only valid ones are simulated."""
+    targets = np.asarray(target_parts, dtype=np.int64)
+    valid = np.zeros(len(targets), dtype=bool)
+    poses, widths = np.full((len(targets), 4, 4), np.nan), np.full(len(targets), np.nan)
+    field = build_object_field(obj.points)
+    for part in np.unique(targets):  # one conversion per named part
+        rows = np.flatnonzero(targets == part)
+        grip = gripper_grasps(vertices[rows], joints[rows], obj.points, obj.labels, obj.part_names,
+                              obj.part_names[int(part)], field)
+        valid[rows], poses[rows], widths[rows] = grip.valid, grip.poses, grip.widths
+    held = np.zeros(len(targets), dtype=bool)
+    if valid.any():
+        held[valid] = metrics.gripper_hold(poses[valid], widths[valid], obj.mesh, cache=cache)
+    return valid, held
 
 
 def null_row() -> dict[str, None | int]:
@@ -62,4 +92,5 @@ def row_of(per_grasp: PerGrasp | None) -> dict[str, float | int | None]:
     return metrics.summarise(
         pd_cm=per_grasp.pd_cm, siv_cm3=per_grasp.siv_cm3, sd_cm=per_grasp.sd_cm, joints=per_grasp.joints,
         pred_parts=per_grasp.pred_parts, target_parts=per_grasp.target_parts, in_contact=per_grasp.in_contact,
+        gripper_valid=per_grasp.gripper_valid, gripper_held=per_grasp.gripper_held,
     )

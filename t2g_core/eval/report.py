@@ -13,6 +13,8 @@ COLUMNS = (
     ("cluster size (cm)", lambda r: _num(r["cluster_size_cm"], 2)),
     ("part acc (%)", lambda r: _num(r["part_acc"], 1)),
     ("contact (%)", lambda r: _num(r["contact_ratio"], 1)),
+    ("gripper valid (%)", lambda r: _num(r.get("gripper_valid"), 1)),
+    ("gripper success (%)", lambda r: _num(r.get("gripper_success"), 1)),
     ("grasps", lambda r: str(r["n_grasps"])),
 )
 

@@ -152,7 +152,8 @@ def jaw_span(poses: np.ndarray, lower: np.ndarray, upper: np.ndarray, points: np
     hi = np.asarray(upper, dtype=np.float64)[:, None]
     line = (np.abs(local[..., 1]) <= SPAN_BAND_M) & (np.abs(local[..., 2]) <= SPAN_BAND_M)
     xs = np.sort(np.where(line, local[..., 0], np.inf), axis=1)             # (G, N), inf off the line
-    gap = np.diff(xs, axis=1, prepend=-np.inf) > SPAN_GAP_M                 # a piece starts here
+    with np.errstate(invalid="ignore"):  # inf - inf past the line: NaN, not a gap
+        gap = np.diff(xs, axis=1, prepend=-np.inf) > SPAN_GAP_M             # a piece starts here
     n = xs.shape[1]
     idx = np.broadcast_to(np.arange(n), xs.shape)
     first = np.maximum.accumulate(np.where(gap, idx, 0), axis=1)            # start of each point's piece

@@ -16,6 +16,8 @@ ROW_KEYS = (
     "cluster_size_cm",
     "part_acc",
     "contact_ratio",
+    "gripper_valid",
+    "gripper_success",
     "n_grasps",
 )
 
@@ -38,6 +40,8 @@ def summarise(
     pred_parts=None,
     target_parts=None,
     in_contact=None,
+    gripper_valid=None,
+    gripper_held=None,
 ) -> dict[str, float | int | None]:
     """One ``t2g eval`` row: a dict with the keys of ``ROW_KEYS``, in that order.
 
@@ -46,7 +50,11 @@ def summarise(
     (for ``diversity``), pred_parts / target_parts (G,) part indices (give
     both), in_contact (G,) bool (``grasp_in_contact``). PD, SIV, SD are
     means over grasps, SD std is the population std; part_acc and
-    contact_ratio are percent. A metric whose input is None is None.
+    contact_ratio are percent. gripper_valid (G,) bool: the grasp gave a valid
+    gripper grasp closing on the named part; gripper_held (G,) bool: that gripper
+    grasp held the object in the gripper simulation; gripper_valid and
+    gripper_success are their percent of all grasps (success: valid and held).
+    A metric whose input is None is None.
     """
     if (pred_parts is None) != (target_parts is None):
         raise InputError("give pred_parts and target_parts together, or neither")
@@ -58,6 +66,8 @@ def summarise(
         "pred_parts": _per_grasp("pred_parts", pred_parts),
         "target_parts": _per_grasp("target_parts", target_parts),
         "in_contact": _per_grasp("in_contact", in_contact),
+        "gripper_valid": _per_grasp("gripper_valid", gripper_valid),
+        "gripper_held": _per_grasp("gripper_held", gripper_held),
     }
     lengths = {name: len(arr) for name, arr in arrays.items() if arr is not None}
     if len(set(lengths.values())) > 1:
@@ -77,5 +87,8 @@ def summarise(
         "cluster_size_cm": cluster_size,
         "part_acc": None if pred_parts is None else part_accuracy(pred_parts, target_parts),
         "contact_ratio": None if in_contact is None else float(100.0 * (arrays["in_contact"] != 0).mean()),
+        "gripper_valid": None if gripper_valid is None else float(100.0 * (arrays["gripper_valid"] != 0).mean()),
+        "gripper_success": None if gripper_valid is None or gripper_held is None
+        else float(100.0 * ((arrays["gripper_valid"] != 0) & (arrays["gripper_held"] != 0)).mean()),
         "n_grasps": next(iter(lengths.values()), 0),
     }

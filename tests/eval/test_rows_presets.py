@@ -11,7 +11,7 @@ CONTRACT_ROWS = {"Test_GT", "Ours_template", "Ours_personalised", "Base_VAE", "B
                  "Opt_global", "Opt_finger", "Opt_finger_part", "Ours_unseen", "Ours_rotated", "Ours_partial",
                  "Ours_personalised_raw"}
 CONTRACT_COLUMNS = ["pd_cm", "siv_cm3", "sd_cm_mean", "sd_cm_std", "entropy", "cluster_size_cm", "part_acc",
-                    "contact_ratio", "n_grasps"]
+                    "contact_ratio", "gripper_valid", "gripper_success", "n_grasps"]
 
 
 def test_rows_and_columns_match_the_contract():
