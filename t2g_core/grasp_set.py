@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from t2g_core.gripper.grasps import GripperGrasps
 from t2g_core.hand.base import FINGERS
 
 
@@ -22,6 +23,8 @@ class GraspSet:
     scores: per-grasp arrays (G,), at least ``penetration_cm`` and ``contact_part``
     (part key each grasp touches most, as str objects) and ``score`` (the ranking key).
     timings: seconds per stage.
+    gripper: one parallel-jaw gripper grasp per hand grasp, same order (``GripperGrasps``: poses
+    (G, 4, 4) in the input frame, widths (G,) m, valid (G,)); None when the pipeline made none.
     """
 
     pose: np.ndarray
@@ -42,6 +45,7 @@ class GraspSet:
     points: np.ndarray | None = None
     point_labels: np.ndarray | None = None
     point_part_names: tuple[str, ...] = ()
+    gripper: GripperGrasps | None = None
 
     def __len__(self) -> int:
         return int(self.pose.shape[0])
@@ -71,14 +75,17 @@ class GraspSet:
             prompt=self.prompt, part=self.part, category=self.category, hand=self.hand,
             timings=dict(self.timings), points=self.points, point_labels=self.point_labels,
             point_part_names=self.point_part_names,
+            gripper=None if self.gripper is None else self.gripper.take(sl),
         )
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary: prompt, part, category, hand, timings and the ranked grasps.
 
         Each grasp: rank, pose [48], betas [10], transl [3] (m), fingers [5],
-        wrist_pose {position [3] m, orientation_xyzw [4]}, scores {...}. Meshes are
-        left out (they are large); non-finite numbers become null.
+        wrist_pose {position [3] m, orientation_xyzw [4]}, scores {...} and, when the set has
+        gripper grasps, gripper {valid, status, width (m), pose {position [3] m,
+        orientation_xyzw [4]}} (``t2g_core.gripper``'s convention). Meshes are left out (they
+        are large); non-finite numbers become null.
         """
         positions, quats = self.wrist_poses()
         grasps = [{
@@ -90,6 +97,14 @@ class GraspSet:
             "wrist_pose": {"position": _floats(positions[g]), "orientation_xyzw": _floats(quats[g])},
             "scores": {k: json_value(np.asarray(v)[g]) for k, v in self.scores.items()},
         } for g in range(len(self))]
+        if self.gripper is not None:
+            g_pos, g_quat = self.gripper.positions_quaternions()
+            for g, grasp in enumerate(grasps):
+                grasp["gripper"] = {
+                    "valid": bool(self.gripper.valid[g]), "status": str(self.gripper.status[g]),
+                    "width": json_value(float(self.gripper.widths[g])),
+                    "pose": {"position": _floats(g_pos[g]), "orientation_xyzw": _floats(g_quat[g])},
+                }
         return {
             "prompt": self.prompt, "part": self.part, "category": self.category, "hand": self.hand,
             "timings": {k: json_value(float(v)) for k, v in self.timings.items()},

@@ -10,6 +10,7 @@ from t2g_core.gripper.collision import collision_free, gripper_boxes
 from t2g_core.gripper.config import GripperConfig
 from t2g_core.gripper.convert import HandContacts, candidate_frames, gripper_from_contacts, gripper_grasps, hand_contacts, jaw_span
 from t2g_core.gripper.grasps import STATUSES, GripperGrasps
+from t2g_core.gripper.shape import gripper_mesh, gripper_parts
 
 __all__ = [
     "STATUSES",
@@ -20,5 +21,7 @@ __all__ = [
     "gripper_boxes",
     "gripper_from_contacts",
     "gripper_grasps",
+    "gripper_mesh",
+    "gripper_parts",
     "hand_contacts",
 ]

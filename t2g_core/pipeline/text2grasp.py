@@ -7,7 +7,7 @@ category, or named part vs. rest when the category is unknown), ``field``
 (distance fields of the cloud for the optimiser), ``diffusion``
 (TextGraspDiff or the VAE proposes coarse grasps in the input frame),
 ``optimise`` (text-guided contact optimisation), ``score`` (full hand mesh,
-scores, ranking); ``wait`` (diffusion done, segment and field not yet) and
+scores, ranking), ``gripper`` (a parallel-jaw grasp per hand grasp); ``wait`` (diffusion done, segment and field not yet) and
 ``total`` (wall time of the call). ``segment`` and ``field`` run on a second
 thread while the diffusion samples (``parallel_stages``), so the stages add up
 to more than the total. Everything stays in the input frame, metres.
@@ -32,6 +32,7 @@ from t2g_core.errors import InputError
 from t2g_core.geometry.sampling import subsample_points
 from t2g_core.geometry.validate import check_points
 from t2g_core.grasp_set import GraspSet
+from t2g_core.gripper import GripperConfig, gripper_grasps
 from t2g_core.hand import load_hand
 from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
 from t2g_core.models.checkpoint import load_checkpoint
@@ -73,6 +74,8 @@ class PipelineConfig:
     # (scoring.rank_key: contact on the named part first), the best ``num_grasps`` returned.
     # Measured on the small test split: 85 -> 90 % on the named part with 2, for +1.0 s here.
     candidates_per_grasp: int = 2
+    # A parallel-jaw gripper grasp per hand grasp (GraspSet.gripper; t2g_core.gripper); None: none.
+    gripper: GripperConfig | None = GripperConfig()
 
 
 class Text2Grasp:
@@ -192,6 +195,10 @@ class Text2Grasp:
         scores = score_grasps(out.vertices, self.hand.tip_vertex_ids, fingers, sub, labels, part_names, part, field)
         order = np.argsort(-scores["score"], kind="stable")[:num]  # the best num of the candidates
         clock.lap("score")
+        gripper = None if self.config.gripper is None else gripper_grasps(
+            out.vertices.cpu().numpy()[order], out.joints.cpu().numpy()[order], sub, labels, part_names, part,
+            field, self.config.gripper)
+        clock.lap("gripper")
         timings["total"] = time.perf_counter() - start  # wall time: segment and field overlap diffusion
         o = torch.as_tensor(order, device=self.device)
         return GraspSet(
@@ -199,7 +206,7 @@ class Text2Grasp:
             fingers=fingers[order], vertices=out.vertices[o].cpu().numpy(), faces=self.hand.faces_np,
             joints=out.joints[o].cpu().numpy(), scores={k: v[order] for k, v in scores.items()},
             prompt=prompt, part=part, category=category, hand=self.hand.name, timings=timings,
-            points=sub, point_labels=labels, point_part_names=part_names,
+            points=sub, point_labels=labels, point_part_names=part_names, gripper=gripper,
         )
 
     def _part_field(self, sub, prompt, category, part, parts, seed, timings: dict[str, float]):

@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from t2g_core.grasp_set import GraspSet
+from t2g_core.gripper import gripper_mesh
 from t2g_core.viz import palette
 from t2g_core.viz.export import export_glb
 from t2g_core.viz.grid import render_grid
@@ -19,11 +20,25 @@ def _cloud(gs: GraspSet) -> list[tuple[np.ndarray, np.ndarray]]:
     return [(gs.points, palette.part_colours(labels))]
 
 
-def render_grasps(gs: GraspSet, out_path: str | Path, *, top: int = 4, cell: int = 320, view: str = "iso") -> Path:
+GRIPPER_RGBA = (0.15, 0.45, 0.95, 0.75)
+
+
+def _grippers(gs: GraspSet, rank: int) -> list:
+    """The valid gripper grasp of ``rank`` as a mesh spec (none when it has none)."""
+    grip = gs.gripper
+    if grip is None or not grip.valid[rank]:
+        return []
+    verts, faces = gripper_mesh(grip.poses[rank], float(grip.widths[rank]))
+    return [(verts, faces, GRIPPER_RGBA)]
+
+
+def render_grasps(gs: GraspSet, out_path: str | Path, *, top: int = 4, cell: int = 320, view: str = "iso",
+                  gripper: bool = False) -> Path:
     """PNG: the object cloud coloured by part, then the ``top`` grasps (best first) on it.
 
     Hands are coloured by rank (green best); each cell names the part the hand
-    touches most and its penetration depth.
+    touches most and its penetration depth. ``gripper``: also draw each grasp's valid
+    parallel-jaw gripper grasp (blue boxes) and name its status and width.
     """
     n = max(1, min(top, len(gs)))
     colours = palette.rank_colours(max(n, 2))
@@ -33,7 +48,13 @@ def render_grasps(gs: GraspSet, out_path: str | Path, *, top: int = 4, cell: int
         sc = gs.scores
         title = (f"#{r + 1}: on {sc['contact_part'][r]}, pen {float(sc['penetration_cm'][r]):.2f} cm"
                  if "contact_part" in sc and "penetration_cm" in sc else f"#{r + 1}")
-        cells.append(Scene(meshes=[(gs.vertices[r], gs.faces, colours[r])], points=cloud, title=title))
+        meshes = [(gs.vertices[r], gs.faces, colours[r])]
+        if gripper and gs.gripper is not None:
+            meshes += _grippers(gs, r)
+            grip = gs.gripper
+            title += (f"; gripper {100 * float(grip.widths[r]):.1f} cm" if grip.valid[r]
+                      else f"; gripper: {grip.status[r]}")
+        cells.append(Scene(meshes=meshes, points=cloud, title=title))
     legend = ", ".join(f"{name} = {palette.colour_name(i)}" for i, name in enumerate(gs.point_part_names))
     title = f"{gs.prompt!r} -> {gs.part} of the {gs.category or 'object'}   ({legend})"
     out = Path(out_path)
@@ -41,9 +62,16 @@ def render_grasps(gs: GraspSet, out_path: str | Path, *, top: int = 4, cell: int
     return render_grid([cells], out, cell_size=(cell, cell), view=view, title=title)
 
 
-def export_grasps_glb(gs: GraspSet, out_path: str | Path, *, top: int = 4) -> Path:
-    """GLB with the object cloud and the ``top`` hands (rank colours), in the input frame."""
+def export_grasps_glb(gs: GraspSet, out_path: str | Path, *, top: int = 4, gripper: bool = False) -> Path:
+    """GLB with the object cloud and the ``top`` hands (rank colours), in the input frame; with
+    ``gripper`` also their valid gripper grasps (nodes ``gripper_<rank>``)."""
     n = max(1, min(top, len(gs)))
     colours = palette.rank_colours(max(n, 2))
     meshes = [(gs.vertices[r], gs.faces, colours[r]) for r in range(n)]
-    return export_glb(meshes, out_path, points=_cloud(gs) or None, names=[f"grasp_{r + 1}" for r in range(n)])
+    names = [f"grasp_{r + 1}" for r in range(n)]
+    if gripper:
+        for r in range(n):
+            extra = _grippers(gs, r)
+            meshes += extra
+            names += [f"gripper_{r + 1}"] * len(extra)
+    return export_glb(meshes, out_path, points=_cloud(gs) or None, names=names)
