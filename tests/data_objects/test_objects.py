@@ -134,7 +134,7 @@ FAMILY_CASES = [(c, f) for c in list_categories() for f in object_spec(c).famili
 
 
 DIVERSE = ("mug", "bottle", "knife", "scissors", "hammer", "frying_pan", "screwdriver", "pump_dispenser",
-           "wine_glass", "flashlight")  # categories with their families in place
+           "wine_glass", "flashlight", "spatula")  # categories with their families in place
 
 
 @pytest.mark.parametrize("category", DIVERSE)

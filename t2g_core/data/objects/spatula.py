@@ -1,9 +1,16 @@
-"""Spatula (turner): a long handle and a flat, often slotted head angled off the handle axis.
+"""Spatula: a long handle and a flat head, joined by a thin neck; families by head.
 
 Frame: handle end at z = 0, head at the top (+z); the head is a plate facing
-+-y, tilted 8-25 degrees about x so its tip leans towards +y. Sizes: overall
-length 25-33 cm, handle 13-19 cm (including the neck that joins the head),
-head 5.5-9.5 cm wide, 7-11 cm long, 2.5-4 mm thick.
++-y. Families (overall length; head width x length; plate thickness):
+
+- ``turner``: a slotted plate tilted 8-25 degrees about x, 25-33 cm; 5.5-9.5 x 7-11 cm; 2.5-4 mm.
+- ``fish``: a long, slanted, thin-slotted plate tilted 8-18 degrees, 28-35 cm; 6-7.5 x 12-15 cm; 2.5-3 mm.
+- ``scraper``: a straight, rounded, unslotted plate in line with the handle, 20-28 cm; 4.5-6.5 x 6-9 cm; 4-6 mm.
+- ``offset``: a long narrow blade parallel to the handle, stepped 1.5-2.5 cm towards +y by the
+  neck (icing spatulas), 22-36 cm; 2.5-4 x 10-18 cm; 2.5-3 mm.
+
+Tilted and stepped heads lean towards +y. Handles are 8-15 cm long
+(including the neck that joins the head), flat bars or ovals.
 """
 from __future__ import annotations
 
@@ -14,23 +21,30 @@ from t2g_core.data.objects.assembly import PartAssembler
 from t2g_core.data.objects.shapes import ccw, ellipse, extrude_xz, rounded_rect, spline_path, sweep
 from t2g_core.geometry.part_mesh import PartMesh
 
-FAMILIES = ("classic",)
-EXTENTS = {"z": (0.25, 0.33)}  # overall length
+FAMILIES = ("turner", "fish", "scraper", "offset")
+EXTENTS = {"z": (0.20, 0.36)}  # overall length
+# family -> ranges of (overall length, head width, head length, thickness, tilt (degrees), slots, handle length)
+DESIGNS = {
+    "turner": ((0.25, 0.33), (0.055, 0.095), (0.07, 0.11), (0.0025, 0.004), (8.0, 25.0), (0, 5), (0.10, 0.14)),
+    "fish": ((0.28, 0.35), (0.06, 0.075), (0.12, 0.15), (0.0025, 0.003), (8.0, 18.0), (3, 6), (0.10, 0.13)),
+    "scraper": ((0.20, 0.28), (0.045, 0.065), (0.06, 0.09), (0.004, 0.006), (0.0, 0.0), (0, 1), (0.10, 0.15)),
+    "offset": ((0.22, 0.36), (0.025, 0.04), (0.10, 0.18), (0.0025, 0.003), (0.0, 0.0), (0, 1), (0.10, 0.14)),
+}
 
 
-def head_outline(rng: np.random.Generator, width: float, length: float) -> CrossSection:
+def head_outline(rng: np.random.Generator, family: str, width: float, length: float, n_slots: int) -> CrossSection:
     """Plate outline in (x, s), s from 0 (neck) to ``length`` (tip): tapered neck end, rounded corners, slots."""
-    tip_w = width * rng.uniform(0.9, 1.15)
-    root_w = width * rng.uniform(0.45, 0.7)
-    slant = rng.uniform(-0.15, 0.15) * width  # a slanted tip edge, as on many turners
+    tip_w = width * (rng.uniform(0.9, 1.15) if family in ("turner", "fish") else rng.uniform(0.95, 1.0))
+    root_w = width * (rng.uniform(0.45, 0.7) if family in ("turner", "fish") else rng.uniform(0.7, 0.9))
+    slant = (rng.uniform(0.15, 0.3) if family == "fish" else rng.uniform(-0.15, 0.15)) * width  # slanted tip edge
     poly = np.array([[-root_w / 2, 0.0], [root_w / 2, 0.0], [width / 2, 0.35 * length],
                      [tip_w / 2, length - max(slant, 0.0)], [-tip_w / 2, length + min(slant, 0.0)],
                      [-width / 2, 0.35 * length]])
-    r = rng.uniform(0.004, 0.01)
+    r = rng.uniform(0.004, 0.01) if family in ("turner", "fish") else rng.uniform(0.35, 0.49) * width
+    r = min(r, 0.45 * root_w)
     plate = CrossSection([ccw(poly)]).offset(-r).offset(r, circular_segments=24)
-    n_slots = int(rng.integers(0, 5))
     if n_slots:
-        slot_w = rng.uniform(0.004, 0.007)
+        slot_w = rng.uniform(0.003, 0.004) if family == "fish" else rng.uniform(0.004, 0.007)
         slot_l = rng.uniform(0.45, 0.6) * length
         pitch = 0.7 * width / n_slots
         for k in range(n_slots):
@@ -41,15 +55,16 @@ def head_outline(rng: np.random.Generator, width: float, length: float) -> Cross
 
 
 def generate(rng: np.random.Generator, family: str) -> PartMesh:
-    """One random spatula (metres, frame above)."""
-    total = rng.uniform(EXTENTS["z"][0] + 0.004, EXTENTS["z"][1])  # rounded tip corners end up to 4 mm lower
-    tilt = np.radians(rng.uniform(8.0, 25.0))
-    head_len = rng.uniform(0.07, 0.11)
-    head_w = rng.uniform(0.055, 0.095)
-    thick = rng.uniform(0.0025, 0.004)
-    handle_len = rng.uniform(0.10, min(0.14, total - head_len * np.cos(tilt) - 0.03))
+    """One random spatula of ``family`` (metres, frame above)."""
+    lengths, widths, head_lens, thicks, tilts, slots, handles = DESIGNS[family]
+    total = rng.uniform(lengths[0] + 0.004, lengths[1])  # rounded tip corners end up to 4 mm lower
+    tilt = np.radians(rng.uniform(*tilts))
+    head_len, head_w, thick = rng.uniform(*head_lens), rng.uniform(*widths), rng.uniform(*thicks)
+    longest = min(handles[1], total - head_len * np.cos(tilt) - 0.025)
+    handle_len = rng.uniform(min(handles[0], longest - 0.005), longest)
     # Height the neck climbs (>= 2 cm): the plate's top corner then lands on ``total``.
     neck_z = total - handle_len - head_len * np.cos(tilt) - 0.5 * thick * np.sin(tilt)
+    step = rng.uniform(0.015, 0.025) if family == "offset" else neck_z * np.tan(tilt) * 0.5
 
     # Handle: a straight bar with a rounded end, slightly tapering towards the neck.
     grip = rng.uniform(0.02, 0.03), rng.uniform(0.012, 0.018)
@@ -62,15 +77,17 @@ def generate(rng: np.random.Generator, family: str) -> PartMesh:
         hole = Manifold.cylinder(0.1, rng.uniform(0.003, 0.005), -1.0, 24, True).rotate((90.0, 0.0, 0.0))
         handle = handle - hole.translate((0.0, 0.0, rng.uniform(0.015, 0.025)))
 
-    # Neck: a thin flat strip from inside the handle, bending over to the head's angle.
-    root = np.array([0.0, neck_z * np.tan(tilt) * 0.5, handle_len + neck_z])
+    # Neck: a thin flat strip from inside the handle, bending over to the head's angle (or stepping aside).
+    root = np.array([0.0, step, handle_len + neck_z])
     along = np.array([0.0, np.sin(tilt), np.cos(tilt)])  # the plate's direction
     knots = np.array([[0.0, 0.0, handle_len - 0.02], [0.0, 0.0, handle_len + 0.3 * neck_z],
                       root - 0.3 * neck_z * along, root + 0.004 * along])
-    neck = sweep(rounded_rect(thick, rng.uniform(0.01, 0.016), 0.001), spline_path(knots, 32),
+    neck_w = min(rng.uniform(0.01, 0.016), 0.8 * head_w)
+    neck = sweep(rounded_rect(thick, neck_w, 0.001), spline_path(knots, 32),
                  plane_normal=(1.0, 0.0, 0.0), divisions=32, scale=lambda s: 1.0 + 0.3 * s)
 
-    plate = extrude_xz(head_outline(rng, head_w, head_len), thick)  # in x-z, thin along y
+    n_slots = int(rng.integers(*slots))
+    plate = extrude_xz(head_outline(rng, family, head_w, head_len, n_slots), thick)  # in x-z, thin along y
     plate = plate.rotate((-np.degrees(tilt), 0.0, 0.0)).translate(tuple(root))
 
     asm = PartAssembler("spatula")
