@@ -36,21 +36,27 @@ from t2g_core.gripper import GripperConfig, gripper_grasps
 from t2g_core.hand import load_hand
 from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
 from t2g_core.models.checkpoint import load_checkpoint
+from t2g_core.models.diffusion.sampler import sampling_schedule
 from t2g_core.models.grasp_codec import unpack
 from t2g_core.models.inference import generate_grasps, segment_part, segment_parts
 from t2g_core.models.text_encoder import load_text_encoder
 from t2g_core.optim import OptimConfig, build_object_field, optimise_grasps
 from t2g_core.pipeline.checkpoints import checkpoint_path
+from t2g_core.pipeline.device import check_device
+from t2g_core.pipeline.presets import FAST, SettingsPreset, get_preset
 from t2g_core.pipeline.scoring import score_grasps
 from t2g_core.text.prompt_parse import parse_prompt
 
 
 @dataclass(frozen=True)
 class PipelineConfig:
-    """Run-time options; ``synthesize`` keyword arguments override them per call."""
+    """Run-time options; ``synthesize`` keyword arguments override them per call. The sampler and
+    optimiser settings default to the ``fast`` preset; ``for_preset`` gives another preset's."""
 
-    diffusion_steps: int | None = None  # None: the model's T (100)
-    optim: OptimConfig = OptimConfig()
+    diffusion_steps: int | None = FAST.diffusion_steps  # None: the model's T (100)
+    eta: float = FAST.eta  # 0: deterministic DDIM, 1: DDPM (models.diffusion.sampler)
+    optim: OptimConfig = OptimConfig(iterations=FAST.opt_iterations, tolerance=FAST.opt_tolerance,
+                                     window=FAST.opt_window)
     field_points: int = 2048  # cloud points used for the fields, segment masks and scores
     min_part_points: int = 20  # fewer points on the named part: "part not found" (unknown category)
     part_fallback_share: float = 0.1  # known category, part rated low everywhere: its top 10 % of points
@@ -58,24 +64,29 @@ class PipelineConfig:
     max_input_points: int = 1_000_000
     # torch intra-op threads while a request runs (None: leave torch's setting). The stages run
     # many small ops that gain nothing from more threads, and on a machine whose cores other
-    # processes also use, every multi-threaded op waits for a descheduled thread (measured on a
-    # shared 2-core host: a denoiser call 12 ms with 1 thread, 300-600 ms with 2).
+    # processes also use, every multi-threaded op waits for a descheduled thread.
     num_threads: int | None = 1
-    # Segment and field on a second thread while the diffusion samples (0.3 s of 1.25 s here).
+    # Segment and field on a second thread while the diffusion samples.
     # Two busy threads make the GIL reach a third one late: where other Python threads must stay
     # responsive, run the pipeline in its own process (pipeline.process; the ROS node does).
     parallel_stages: bool = True
     # The networks see the template prompt ("Grasp the handle of the mug") of the category and part
     # the parser read from the user's words, when the category is known; else the words themselves.
-    # The parser knows synonyms and free phrasing; the networks only the phrasings they were trained
-    # on (TextSegNet IoU 0.92 with templates, 0.76 with held-out phrasings).
+    # The parser knows synonyms and free phrasing; the networks follow best the phrasings they were
+    # trained on.
     canonical_prompts: bool = True
     # Grasps made per grasp returned when the optimisation runs: all are optimised and scored
     # (scoring.rank_key: contact on the named part first), the best ``num_grasps`` returned.
-    # Measured on the small test split: 85 -> 90 % on the named part with 2, for +1.0 s here.
-    candidates_per_grasp: int = 2
+    candidates_per_grasp: int = FAST.candidates_per_grasp
     # A parallel-jaw gripper grasp per hand grasp (GraspSet.gripper; t2g_core.gripper); None: none.
     gripper: GripperConfig | None = GripperConfig()
+
+    def for_preset(self, preset: str | SettingsPreset) -> "PipelineConfig":
+        """This config with the sampler and optimiser settings of ``preset`` ("fast", "paper")."""
+        p = get_preset(preset)
+        return replace(self, diffusion_steps=p.diffusion_steps, eta=p.eta, candidates_per_grasp=p.candidates_per_grasp,
+                       optim=replace(self.optim, iterations=p.opt_iterations, tolerance=p.opt_tolerance,
+                                     window=p.opt_window))
 
 
 class Text2Grasp:
@@ -100,14 +111,17 @@ class Text2Grasp:
     @classmethod
     def from_pretrained(cls, checkpoint_dir: str | None = None, *, hand: str = "openhand",
                         mano_path: str | None = None, device: str = "cpu", generator: str = "diffusion",
-                        config: PipelineConfig = PipelineConfig()) -> "Text2Grasp":
-        """Load the shipped (or ``checkpoint_dir``'s) models and a hand model.
+                        config: PipelineConfig = PipelineConfig(), preset: str | None = None) -> "Text2Grasp":
+        """Load the shipped (or ``checkpoint_dir``'s) models and a hand model on ``device`` ("cpu",
+        "cuda", "cuda:N").
 
         ``generator``: "diffusion" (TextGraspDiff), "diffusion_add" (the add-fusion
-        ablation) or "vae" (the baseline).
+        ablation) or "vae" (the baseline). ``preset`` ("fast", "paper"; ``pipeline.presets``)
+        replaces ``config``'s sampler and optimiser settings.
         """
-        if device.startswith("cuda") and not torch.cuda.is_available():
-            raise InputError("device 'cuda' asked for but CUDA is not available; use device='cpu'")
+        device = check_device(device)
+        if preset is not None:
+            config = config.for_preset(preset)
         gen, meta = load_checkpoint(checkpoint_path(generator, checkpoint_dir), device)
         seg, _ = load_checkpoint(checkpoint_path("segnet", checkpoint_dir), device)
         gen.eval()
@@ -120,25 +134,36 @@ class Text2Grasp:
     def synthesize(self, points, prompt: str, num_grasps: int = 20, seed: int | None = None, *,
                    category: str | None = None, opt_mode: str | None = None,
                    opt_iterations: int | None = None, diffusion_steps: int | None = None,
-                   canonical_prompt: bool | None = None, candidates_per_grasp: int | None = None) -> GraspSet:
+                   canonical_prompt: bool | None = None, candidates_per_grasp: int | None = None,
+                   preset: str | None = None, eta: float | None = None) -> GraspSet:
         """Grasps for ``prompt`` on ``points`` (N, 3) m, any frame; ranked best first (see scoring.rank_key).
 
-        ``category`` is a hint when the prompt does not name the object. ``canonical_prompt`` and
-        ``candidates_per_grasp`` override the ``PipelineConfig`` fields of those names for this call.
+        ``category`` is a hint when the prompt does not name the object. ``preset`` ("fast",
+        "paper") takes that preset's sampler and optimiser settings for this call instead of the
+        config's; ``diffusion_steps``, ``eta``, ``opt_iterations``, ``candidates_per_grasp`` and
+        ``canonical_prompt`` then override single ``PipelineConfig`` fields of those names.
         Raises ``InputError`` for bad input (message says what to change).
         """
         if not isinstance(num_grasps, (int, np.integer)) or not 1 <= int(num_grasps) <= 1024:
             raise InputError(f"num_grasps must be an integer from 1 to 1024, got {num_grasps!r}")
-        candidates = self.config.candidates_per_grasp if candidates_per_grasp is None else candidates_per_grasp
+        config = self.config if preset is None else self.config.for_preset(preset)
+        candidates = config.candidates_per_grasp if candidates_per_grasp is None else candidates_per_grasp
         if not isinstance(candidates, (int, np.integer)) or not 1 <= int(candidates) <= 8:
             raise InputError(f"candidates_per_grasp must be an integer from 1 to 8, got {candidates!r}")
-        optim = self.config.optim
+        optim = config.optim
         if opt_mode is not None or opt_iterations is not None:
+            if opt_iterations is not None and (isinstance(opt_iterations, bool) or not isinstance(
+                    opt_iterations, (int, np.integer)) or not 0 <= int(opt_iterations) <= 10_000):
+                raise InputError(f"opt_iterations must be an integer from 0 to 10000, got {opt_iterations!r}")
             optim = replace(optim, mode=opt_mode or optim.mode,
                             iterations=optim.iterations if opt_iterations is None else int(opt_iterations))
+        sampling = (config.diffusion_steps if diffusion_steps is None else diffusion_steps,
+                    config.eta if eta is None else eta)
+        if self.generator.kind == "diffusion":
+            sampling_schedule(self.generator.cfg.schedule, *sampling)  # checks them before any work
         with self._lock, _intra_op_threads(self.config.num_threads):
-            return self._run(points, prompt, int(num_grasps), seed, category, optim,
-                             diffusion_steps or self.config.diffusion_steps, canonical_prompt, int(candidates))
+            return self._run(points, prompt, int(num_grasps), seed, category, optim, sampling, canonical_prompt,
+                             int(candidates))
 
     def segment(self, points, prompt: str, *, category: str | None = None, seed: int | None = None,
                 canonical_prompt: bool | None = None) -> PartMask:
@@ -152,8 +177,8 @@ class Text2Grasp:
         return PartMask(points=pts, probability=prob, prompt=prompt, part=part, category=category)
 
     # ------------------------------------------------------------------ stages
-    def _run(self, points, prompt, num, seed, category, optim: OptimConfig, steps, canonical: bool | None,
-             candidates: int) -> GraspSet:
+    def _run(self, points, prompt, num, seed, category, optim: OptimConfig, sampling: tuple[int | None, float],
+             canonical: bool | None, candidates: int) -> GraspSet:
         start = time.perf_counter()
         timings: dict[str, float] = {}
         clock = _Clock(timings)
@@ -177,8 +202,8 @@ class Text2Grasp:
                                                                    side_timings))
         clock.restart()  # submitting is not a stage
         try:
-            vec = generate_grasps(self.generator, self.text_encoder, pts, words, made, seed=rng_seed, steps=steps,
-                                  hand=self.hand)
+            vec = generate_grasps(self.generator, self.text_encoder, pts, words, made, seed=rng_seed,
+                                  steps=sampling[0], eta=sampling[1], hand=self.hand)
             g = {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(vec).items()}
             clock.lap("diffusion")
         finally:

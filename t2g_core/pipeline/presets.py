@@ -1,0 +1,65 @@
+"""Named settings of the pipeline's sampler and optimiser: ``fast`` (the default) and ``paper``.
+
+``paper`` is the paper's procedure: the DDPM sampler over all T = 100 steps
+and 200 contact-optimisation iterations for every grasp. ``fast`` samples the
+same trained model with a few deterministic DDIM steps and stops each grasp's
+optimisation once its energy no longer falls; its settings were chosen on
+the validation split (docs/INTERFACES.md gives both presets' measured cost
+and quality). Both make ``candidates_per_grasp`` grasps per grasp returned
+and keep the best.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+from t2g_core.errors import InputError
+
+
+@dataclass(frozen=True)
+class SettingsPreset:
+    """One named setting of the generator and the optimiser.
+
+    diffusion_steps: reverse-diffusion network calls (None: the model's T);
+    eta: 0 deterministic DDIM, 1 DDPM (``models.diffusion.sampler``);
+    opt_iterations: the optimiser's step budget per grasp; opt_tolerance: a
+    grasp stops when its energy fell by less than this share over
+    ``opt_window`` iterations (0: the whole budget); candidates_per_grasp:
+    grasps made, optimised and scored per grasp returned.
+    """
+
+    name: str
+    diffusion_steps: int | None
+    eta: float
+    opt_iterations: int
+    opt_tolerance: float
+    opt_window: int
+    candidates_per_grasp: int
+
+    def to_json(self) -> dict:
+        return asdict(self)
+
+
+FAST = SettingsPreset("fast", diffusion_steps=10, eta=0.0, opt_iterations=60, opt_tolerance=0.01, opt_window=10,
+                      candidates_per_grasp=2)
+PAPER = SettingsPreset("paper", diffusion_steps=None, eta=1.0, opt_iterations=200, opt_tolerance=0.0,
+                       opt_window=10, candidates_per_grasp=2)
+PRESETS: dict[str, SettingsPreset] = {p.name: p for p in (FAST, PAPER)}
+DEFAULT_PRESET = FAST.name
+
+
+def get_preset(name: str | SettingsPreset) -> SettingsPreset:
+    """The preset called ``name`` (a preset passes through); InputError naming the choices otherwise."""
+    if isinstance(name, SettingsPreset):
+        return name
+    try:
+        return PRESETS[name]
+    except (KeyError, TypeError):
+        raise InputError(f"unknown settings preset {name!r}; choose one of {', '.join(PRESETS)}") from None
+
+
+def parse_presets(text: str) -> tuple[str, ...]:
+    """Preset names from a comma-separated list ("fast,paper"), each checked, in the order given."""
+    names = tuple(dict.fromkeys(n.strip() for n in str(text).split(",") if n.strip()))
+    if not names:
+        raise InputError(f"name at least one settings preset ({', '.join(PRESETS)})")
+    return tuple(get_preset(n).name for n in names)

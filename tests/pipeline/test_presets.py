@@ -1,0 +1,83 @@
+"""Settings presets (fast by default, paper on request), per-call overrides, sampler checks and the device guard."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import torch
+
+from t2g_core import InputError
+from t2g_core.pipeline import PipelineConfig, Text2Grasp
+from t2g_core.pipeline.device import check_device, describe_device
+from t2g_core.pipeline.presets import FAST, PAPER, PRESETS, get_preset, parse_presets
+
+PROMPT = "grasp the handle of the mug"
+
+
+def test_the_default_config_is_the_fast_preset_and_paper_is_the_papers_procedure():
+    assert PipelineConfig() == PipelineConfig().for_preset("fast")
+    paper = PipelineConfig().for_preset("paper")
+    assert (paper.diffusion_steps, paper.eta, paper.optim.iterations, paper.optim.tolerance) == (None, 1.0, 200, 0.0)
+    assert paper.candidates_per_grasp == 2 and paper.optim.mode == "finger_part"
+    fast = PipelineConfig()
+    assert fast.eta == 0.0 and fast.diffusion_steps < 100 and fast.optim.tolerance > 0
+    assert fast.optim.iterations <= paper.optim.iterations
+    # the other fields stay the config's
+    custom = replace(PipelineConfig(), field_points=1000).for_preset(PAPER)
+    assert custom.field_points == 1000 and custom.diffusion_steps is None
+    assert set(PRESETS) == {"fast", "paper"} and PRESETS["fast"] is FAST
+
+
+def test_preset_names_are_checked():
+    assert get_preset("paper") is PAPER
+    assert parse_presets(" fast, paper,fast") == ("fast", "paper")
+    with pytest.raises(InputError, match="fast, paper"):
+        get_preset("turbo")
+    with pytest.raises(InputError, match="turbo"):
+        parse_presets("fast,turbo")
+    with pytest.raises(InputError):
+        parse_presets(" , ")
+
+
+def test_a_call_with_a_preset_uses_its_sampler(pipe, mug_cloud):
+    """Without optimisation the sampler alone decides: preset="paper" is DDPM over all T steps."""
+    paper = pipe.synthesize(mug_cloud, PROMPT, 3, seed=4, opt_iterations=0, preset="paper")
+    ddpm = pipe.synthesize(mug_cloud, PROMPT, 3, seed=4, opt_iterations=0, diffusion_steps=100, eta=1.0)
+    fast = pipe.synthesize(mug_cloud, PROMPT, 3, seed=4, opt_iterations=0)
+    ddim = pipe.synthesize(mug_cloud, PROMPT, 3, seed=4, opt_iterations=0, preset="fast")
+    np.testing.assert_array_equal(paper.pose, ddpm.pose)
+    np.testing.assert_array_equal(fast.pose, ddim.pose)
+    assert not np.allclose(paper.pose, fast.pose, atol=1e-3)
+
+
+def test_a_pipeline_loaded_with_a_preset_keeps_it(checkpoints):
+    pipe = Text2Grasp.from_pretrained(str(checkpoints), preset="paper")
+    assert pipe.config == PipelineConfig().for_preset("paper")
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(preset="quick"), "preset"), (dict(diffusion_steps=0), "from 1 to 100"),
+    (dict(diffusion_steps=101), "from 1 to 100"), (dict(eta=2.0), "eta"), (dict(opt_iterations=-1), "opt_iterations"),
+])
+def test_bad_settings_are_input_errors(pipe, mug_cloud, kwargs, match):
+    with pytest.raises(InputError, match=match):
+        pipe.synthesize(mug_cloud, PROMPT, 2, seed=0, **kwargs)
+
+
+def test_devices_are_checked_up_front():
+    assert check_device("cpu") == "cpu"
+    assert describe_device("cpu")["device"] == "cpu" and describe_device("cpu")["torch_threads"] >= 1
+    with pytest.raises(InputError, match="'cpu', 'cuda'"):
+        check_device("tpu")
+    if not torch.cuda.is_available():
+        with pytest.raises(InputError, match="CUDA is not available"):
+            check_device("cuda")
+        with pytest.raises(InputError, match="CUDA is not available"):
+            Text2Grasp.from_pretrained(device="cuda")
+
+
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA device")
+def test_the_same_code_runs_on_cuda(checkpoints, mug_cloud):
+    gpu = Text2Grasp.from_pretrained(str(checkpoints), device="cuda")
+    res = gpu.synthesize(mug_cloud, PROMPT, 4, seed=1, opt_iterations=20)
+    assert len(res) == 4 and np.isfinite(res.pose).all() and np.isfinite(res.vertices).all()
+    assert describe_device("cuda")["name"]
