@@ -133,11 +133,9 @@ def test_every_scissors_loop_leaves_room_for_a_finger(family):
 FAMILY_CASES = [(c, f) for c in list_categories() for f in object_spec(c).families]
 
 
-DIVERSE = ("mug", "bottle", "knife", "scissors", "hammer", "frying_pan", "screwdriver", "pump_dispenser",
-           "wine_glass", "flashlight", "spatula")  # categories with their families in place
 
 
-@pytest.mark.parametrize("category", DIVERSE)
+@pytest.mark.parametrize("category", list_categories())
 def test_three_or_more_families_drawn_from_seeds(category):
     families = object_spec(category).families
     assert len(families) >= 3 and len(set(families)) == len(families)

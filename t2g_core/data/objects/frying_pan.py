@@ -18,7 +18,7 @@ import numpy as np
 from manifold3d import Manifold
 
 from t2g_core.data.objects.assembly import PartAssembler
-from t2g_core.data.objects.shapes import ellipse, hollow_revolve, rounded_rect, sweep
+from t2g_core.data.objects.shapes import ellipse, hollow_revolve, pan_profile, rounded_rect, sweep
 from t2g_core.geometry.part_mesh import PartMesh
 
 FAMILIES = ("skillet", "saute", "crepe", "wok")
@@ -32,19 +32,6 @@ SHAPES = {
 }
 
 
-def pan_profile(rng: np.random.Generator, family: str, radius: float, depth: float) -> np.ndarray:
-    """(N, 2) outer ``(z, r)``: flat base, a rounded corner tangent to a straight flared side, rim ``radius``."""
-    flare = np.radians(rng.uniform(*SHAPES[family][2]))  # side angle from vertical
-    corner = rng.uniform(*SHAPES[family][3]) * depth
-    psi = np.linspace(0.0, np.pi / 2 - flare, 16 if family == "wok" else 10)
-    arc = np.stack([corner * (1 - np.cos(psi)), corner * np.sin(psi)], axis=1)  # (z, r - base radius)
-    side_z = np.linspace(arc[-1, 0], depth, 6)[1:]
-    side = np.stack([side_z, arc[-1, 1] + (side_z - arc[-1, 0]) * np.tan(flare)], axis=1)
-    prof = np.concatenate([arc, side])
-    prof[:, 1] += radius - prof[-1, 1]  # base radius chosen so the rim lands on ``radius``
-    return prof
-
-
 def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random frying pan of ``family`` (metres, frame above)."""
     diameters, depths = SHAPES[family][:2]
@@ -52,7 +39,8 @@ def generate(rng: np.random.Generator, family: str) -> PartMesh:
     size = (2 * radius - EXTENTS["y"][0]) / (EXTENTS["y"][1] - EXTENTS["y"][0])
     depth = rng.uniform(*depths)
     wall = rng.uniform(0.003, 0.005)
-    prof = pan_profile(rng, family, radius, depth)
+    flare = np.radians(rng.uniform(*SHAPES[family][2]))
+    prof = pan_profile(radius, depth, flare, rng.uniform(*SHAPES[family][3]) * depth, 16 if family == "wok" else 10)
     outer, cavity = hollow_revolve(prof, wall, bottom=rng.uniform(0.004, 0.007), segments=72)
 
     reach = rng.uniform(0.145, 0.18 + 0.06 * size) - 0.004  # keep the end cap inside the size range

@@ -53,6 +53,18 @@ def hollow_revolve(profile_zr: np.ndarray, wall: float, bottom: float,
     return revolve(profile_zr, segments), Manifold.revolve(inner, segments)
 
 
+def pan_profile(radius: float, depth: float, flare: float, corner: float, n_corner: int = 10) -> np.ndarray:
+    """(N, 2) outer ``(z, r)`` of a flat-bottomed vessel: a rounded corner of radius ``corner`` tangent
+    to a straight side leaning out by ``flare`` (radians from vertical), rim ``radius`` at z = ``depth`` (m)."""
+    psi = np.linspace(0.0, np.pi / 2 - flare, n_corner)
+    arc = np.stack([corner * (1 - np.cos(psi)), corner * np.sin(psi)], axis=1)  # (z, r - base radius)
+    side_z = np.linspace(arc[-1, 0], depth, 6)[1:]
+    side = np.stack([side_z, arc[-1, 1] + (side_z - arc[-1, 0]) * np.tan(flare)], axis=1)
+    prof = np.concatenate([arc, side])
+    prof[:, 1] += radius - prof[-1, 1]  # base radius chosen so the rim lands on ``radius``
+    return prof
+
+
 def flatten_y(solid: Manifold, factor: float, z_flat: float, z_round: float) -> Manifold:
     """Squash ``solid`` along y by ``factor`` below ``z_flat``, easing back to round at ``z_round``.
 
