@@ -171,8 +171,8 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     """One gripper grasp per hand grasp (vertices (G, V, 3), joints (G, 21, 3) m) on a labelled cloud
     (points (N, 3) m, point_labels (N,) into part_names); ``part`` is the part the prompt named.
 
-    From the hand's frame (``gripper_from_contacts``), its centre snapped to the nearest cloud point
-    of ``part``, the candidates of ``candidate_frames`` are tried in order; each one's origin moves
+    From the hand's frame (``gripper_from_contacts``) the candidates of ``candidate_frames`` are
+    tried in order; each one's origin moves
     along x to the middle of its ``jaw_span`` and its width is that span plus
     ``config.width_margin``. The first candidate that fits the gripper, whose centre's nearest
     cloud point lies on ``part`` and whose swept volume is free (``collision_free``, with
@@ -186,14 +186,13 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     contacts = hand_contacts(vertices, joints, pts, contact_distance=config.contact_distance, tree=tree)
     base, pairs, has_pair = gripper_from_contacts(contacts)
     g_count = len(base)
-    on_target = np.flatnonzero(labels == target)
     idx = np.flatnonzero(has_pair)
     poses = np.full((g_count, 4, 4), np.nan)
     widths = np.full(g_count, np.nan)
     on_part = np.zeros(g_count, dtype=bool)
     code = np.where(has_pair, 1, 0)  # index into _FAILURES / ok, for the candidate reported
-    if len(idx) and len(on_target):
-        anchors = pts[on_target[cKDTree(pts[on_target]).query(base[idx, :3, 3], workers=-1)[1]]]
+    if len(idx) and (labels == target).any():
+        anchors = base[idx, :3, 3]
         cand = candidate_frames(base[idx], anchors, config)                      # (M, K, 4, 4)
         m, k = cand.shape[:2]
         flat = cand.reshape(-1, 4, 4)

@@ -1,0 +1,80 @@
+"""Gripper grasps on a built dataset's test split: per part prompt, the share of returned hand grasps
+that give a valid gripper grasp closing on the named part, and the share of those that hold the
+object in the gripper simulation. Prints a markdown table per category and part; --json writes it.
+
+    python scripts/gripper_acceptance.py --data data_cache/tiny --grasps 10 [--json out.json]
+
+The named part is judged on the dataset's labelled surface points (the cloud point nearest to the
+gripper's centre); the pipeline's own check used its segmenter's labels. Canonical object frame,
+gravity -z, the object's realistic mass (``metrics.object_mass_kg``).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections import defaultdict
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from t2g_core import metrics
+from t2g_core.eval import requests
+from t2g_core.eval.objects import load_objects, resolve_data_dir
+from t2g_core.pipeline import Text2Grasp
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--data", default="data_cache/tiny")
+    ap.add_argument("--split", default="test")
+    ap.add_argument("--grasps", type=int, default=10, help="grasps per part prompt")
+    ap.add_argument("--objects", type=int, default=None)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--json", default=None)
+    args = ap.parse_args()
+    start = time.perf_counter()
+    objects = load_objects(resolve_data_dir(args.data), args.split, args.objects)
+    pipe = Text2Grasp.from_pretrained()
+    rows = []
+    statuses: dict[str, int] = defaultdict(int)
+    with metrics.ObjectCache() as cache:
+        for obj in objects:
+            view = requests.input_view(obj, "canonical", args.split, args.seed)
+            tree = cKDTree(obj.points)
+            for part, name in enumerate(obj.part_names):
+                prompt = requests.prompt_for(obj, part, "template", args.seed, args.split)
+                res = pipe.synthesize(view.points, prompt, args.grasps,
+                                      requests.request_seed(obj, part, args.seed, args.split))
+                grip = res.gripper
+                for s in grip.status:
+                    statuses[str(s)] += 1
+                centres = np.where(np.isfinite(grip.poses[:, :3, 3]), grip.poses[:, :3, 3], 0.0)
+                on_gt = obj.labels[tree.query(centres)[1]] == part
+                valid = grip.valid & on_gt
+                held = np.zeros(len(grip), dtype=bool)
+                if valid.any():
+                    held[valid] = metrics.gripper_hold(grip.poses[valid], grip.widths[valid], obj.mesh, cache=cache)
+                rows.append({"object": obj.obj_id, "category": obj.category, "part": name, "grasps": len(res),
+                             "valid_on_part": int(valid.sum()), "held": int(held.sum()),
+                             "mass_kg": round(metrics.object_mass_kg(obj.mesh, cache=cache), 3)})
+                print(f"{obj.obj_id} {name}: {valid.sum()}/{len(res)} valid on part, {held.sum()} held "
+                      f"({', '.join(str(s) for s in grip.status)})", flush=True)
+    print()
+    print("| category | part | grasps | valid on part (%) | held of those (%) | object mass (kg) |")
+    print("|---|---|---:|---:|---:|---:|")
+    for r in rows:
+        v = 100.0 * r["valid_on_part"] / r["grasps"]
+        h = 100.0 * r["held"] / r["valid_on_part"] if r["valid_on_part"] else float("nan")
+        print(f"| {r['category']} | {r['part']} | {r['grasps']} | {v:.0f} | {h:.0f} | {r['mass_kg']} |")
+    total = {k: sum(r[k] for r in rows) for k in ("grasps", "valid_on_part", "held")}
+    print(f"\nall: {total['valid_on_part']}/{total['grasps']} valid on part, {total['held']} held; statuses "
+          f"{dict(statuses)}; {time.perf_counter() - start:.0f} s")
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"rows": rows, "statuses": statuses, "total": total}, fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,101 @@
+"""The hand-to-gripper converter: pose convention, width, the reasons a grasp is not valid."""
+import numpy as np
+import pytest
+
+from t2g_core.errors import InputError
+from t2g_core.gripper import GripperConfig, gripper_from_contacts, gripper_grasps, hand_contacts, jaw_span
+from t2g_core.optim import build_object_field
+
+from .conftest import box_cloud, pinch
+
+# thumb on the -x face, index and middle on the +x face of the 6 cm box; palm behind (-z)
+THUMB = [-0.031, 0.0, 0.0]
+FINGERS = {"index": [0.031, 0.006, 0.0], "middle": [0.031, -0.006, 0.0]}
+
+
+def _one(points, verts, joints, labels=None, part="body", names=("body",), config=GripperConfig()):
+    labels = np.zeros(len(points), np.int64) if labels is None else labels
+    field = build_object_field(points)
+    return gripper_grasps(verts, joints, points, labels, names, part, field, config)
+
+
+def test_contacts_found_on_the_cloud(box_points):
+    verts, joints = pinch(THUMB, FINGERS)
+    c = hand_contacts(verts, joints, box_points)
+    assert c.in_contact[0].tolist() == [True, True, True, False, False]
+    assert np.all(np.abs(np.abs(c.points[0, :3, 0]) - 0.03) < 0.004)  # on the +-x faces
+
+
+def test_pose_convention_and_width(box_points):
+    verts, joints = pinch(THUMB, FINGERS)
+    grip = _one(box_points, verts, joints)
+    assert grip.status.tolist() == ["ok"] and grip.valid.tolist() == [True] and grip.on_part[0]
+    pose = grip.poses[0]
+    rot = pose[:3, :3]
+    np.testing.assert_allclose(rot.T @ rot, np.eye(3), atol=1e-9)
+    assert np.linalg.det(rot) == pytest.approx(1.0)
+    np.testing.assert_allclose(rot[:, 1], np.cross(rot[:, 2], rot[:, 0]), atol=1e-9)  # y = z x x
+    np.testing.assert_allclose(rot[:, 0], [1, 0, 0], atol=0.05)   # x: thumb -> fingers
+    np.testing.assert_allclose(rot[:, 2], [0, 0, 1], atol=0.05)   # z: from the palm towards the object
+    np.testing.assert_allclose(pose[:3, 3], [0, 0, 0], atol=0.004)  # centre between the contacts
+    np.testing.assert_allclose(pose[3], [0, 0, 0, 1])
+    assert grip.widths[0] == pytest.approx(0.06 + GripperConfig().width_margin, abs=0.003)
+
+
+def test_wrapped_hand_gives_the_jaws_the_whole_piece():
+    # the contacts lie 4 cm apart on a 6 cm wide box's top face edges: the jaws need the full 6 cm
+    pts = box_cloud((0.06, 0.04, 0.04))
+    verts, joints = pinch([-0.02, 0.0, 0.0], {"index": [0.02, 0.0, 0.0]})
+    lo, hi = jaw_span(np.eye(4)[None], np.array([-0.02]), np.array([0.02]), pts)
+    assert lo[0] == pytest.approx(-0.03, abs=0.003) and hi[0] == pytest.approx(0.03, abs=0.003)
+
+
+def test_jaws_skip_a_piece_beyond_a_gap():
+    near = box_cloud((0.02, 0.04, 0.04))
+    beyond = box_cloud((0.02, 0.04, 0.04), centre=(0.05, 0.0, 0.0))  # 3 cm gap
+    lo, hi = jaw_span(np.eye(4)[None], np.array([-0.01]), np.array([0.01]), np.concatenate([near, beyond]))
+    assert hi[0] == pytest.approx(0.01, abs=0.003) and lo[0] == pytest.approx(-0.01, abs=0.003)
+
+
+def test_no_finger_but_the_thumb_touching_is_no_contact(box_points):
+    verts, joints = pinch(THUMB, {})
+    grip = _one(box_points, verts, joints)
+    assert grip.status.tolist() == ["no_contact"] and not grip.valid[0]
+    assert np.isnan(grip.poses[0]).all() and np.isnan(grip.widths[0])
+
+
+def test_hook_without_thumb_opposes_the_fingers_to_the_palm(box_points):
+    # fingers on the box's +z face, thumb far: the closing axis runs palm -> fingers (z)
+    verts, joints = pinch([0.3, 0.3, -0.3], {"index": [0.0, 0.005, 0.021], "middle": [0.0, -0.005, 0.021]})
+    base, pairs, has_pair = gripper_from_contacts(hand_contacts(verts, joints, box_points))
+    assert has_pair[0]
+    assert abs(base[0, :3, 0] @ np.array([0, 0, 1.0])) > 0.5
+
+
+def test_wider_than_the_gripper_is_too_wide():
+    pts = box_cloud((0.10, 0.10, 0.10))
+    verts, joints = pinch([-0.051, 0, 0], {"index": [0.051, 0.006, 0], "middle": [0.051, -0.006, 0]}, palm_z=-0.14)
+    grip = _one(pts, verts, joints)
+    assert grip.status.tolist() == ["too_wide"] and grip.widths[0] > GripperConfig().max_width
+
+
+def test_closing_point_off_the_named_part(box_points):
+    verts, joints = pinch(THUMB, FINGERS)
+    labels = np.zeros(len(box_points), np.int64)  # all "body"
+    grip = _one(box_points, verts, joints, labels, part="handle", names=("body", "handle"))
+    assert grip.status.tolist() == ["off_part"] and not grip.on_part[0]
+
+
+def test_a_wall_behind_the_object_blocks_the_palm(box_points):
+    wall = box_cloud((0.5, 0.5, 0.004), centre=(0.0, 0.0, -0.06))
+    pts = np.concatenate([box_points, wall])
+    verts, joints = pinch(THUMB, FINGERS, palm_z=-0.05)
+    grip = _one(pts, verts, joints)
+    assert grip.status.tolist() == ["collision"]
+
+
+def test_gripper_config_is_checked():
+    with pytest.raises(InputError, match="palm_offset"):
+        GripperConfig(palm_offset=0.1)
+    with pytest.raises(InputError, match="max_width"):
+        GripperConfig(max_width=-0.01)
