@@ -4,9 +4,10 @@ The ROS wheels that install here do not ship ``sensor_msgs_py``, so this module
 offers its functions with the same names, arguments, defaults and results
 (``read_points``, ``read_points_numpy``, ``read_points_list``, ``create_cloud``,
 ``create_cloud_xyz32``, ``dtype_from_fields``, ``DUMMY_FIELD_PREFIX``,
-``_DATATYPES``), as in ROS 2 Jazzy, including ``create_cloud(header, fields,
-points, point_step=None)``, which takes the point step of a padded structured
-array from its itemsize.
+``_DATATYPES``), as in ROS 2 Jazzy. ``create_cloud(header, fields, points,
+point_step=None)`` takes the point step of a padded structured array from its
+itemsize, as sensor_msgs_py does since ros2/common_interfaces#295 (releases
+without that change assert there).
 
 Where the reference asserts, the error raised here is a
 :class:`CloudAssertionError`: both an ``AssertionError`` (so code written for
