@@ -5,9 +5,10 @@ an mcap file also lacks its summary and footer, and may end in a cut record.
 :func:`reindex` keeps every complete record:
 
 - mcap: a file that does not end in a valid footer is rewritten (under the
-  same name, replaced atomically) from its complete chunks and records, with a
-  fresh summary and footer, as ``mcap recover`` does; a cut or corrupt chunk at
-  the end is dropped and counted in ``dropped_bytes``.
+  same name, replaced atomically, with uncompressed chunks) from its complete
+  chunks and records, with a fresh summary and footer, as ``mcap recover``
+  does; a cut record at the end and chunks that fail their size or CRC check
+  are dropped and counted in ``dropped_bytes``.
 - sqlite3: opening the database rolls back the transaction that was open when
   the recorder died (its hot journal); committed messages stay.
 

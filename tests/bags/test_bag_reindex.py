@@ -12,7 +12,7 @@ import struct
 from pathlib import Path
 
 import pytest
-from rosbags.rosbag2 import StoragePlugin
+from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin
 from rosbags.typesys import Stores, get_typestore
 
 from t2g_core.cli import main
@@ -35,9 +35,11 @@ def _string(i: int) -> bytes:
 class _Bag:
     """A FlushingWriter and the messages written to it, in order."""
 
-    def __init__(self, path: Path, storage: str):
+    def __init__(self, path: Path, storage: str, *, zstd_chunks: bool = False):
         self.path, self.storage = path, storage
         self.writer = FlushingWriter(path, version=9, storage_plugin=PLUGINS[storage])
+        if zstd_chunks:
+            self.writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
         self.writer.open()
         self.connections = {}
         self.written: list[tuple[str, int, bytes]] = []
@@ -108,6 +110,17 @@ def test_reindex_drops_a_cut_chunk_and_skips_a_corrupt_one(tmp_path, bags):
     assert summary.messages == 10 and summary.dropped_bytes > 0
     assert _read(bags, corrupt) == bag.written[:5] + bag.written[10:15]
     bag.writer.close()
+
+
+def test_reindex_reads_compressed_chunks(tmp_path, bags):
+    bag = _Bag(tmp_path / "live", "mcap", zstd_chunks=True)
+    bag.write("/a", 6)
+    bag.writer.flush()
+    bag.write("/a", 2)
+    killed = bag.snapshot("killed")
+    bag.writer.close()
+    assert reindex(killed).messages == 6
+    assert _read(bags, killed) == bag.written[:6]
 
 
 def test_reindex_rebuilds_a_split_bag(tmp_path, bags):
