@@ -198,3 +198,14 @@ def test_code_written_for_sensor_msgs_py_catches_assertion_error():
 
     assert legacy_reader(MIXED_CLOUD).dtype == MIXED.dtype
     assert legacy_reader(PCD).shape == (6, 3)
+
+
+def test_documented_extensions_beyond_the_reference():
+    """Inputs the reference fails on (see the module docstring) give what they mean here."""
+    strided = np.array(ROWS, dtype=XYZ_DTYPE).repeat(2)[::2]  # a view that is not contiguous
+    fields = (f for f in XYZ_FIELDS)  # the reference indexes fields[0]
+    assert pc2.create_cloud(Header(frame_id="frame"), fields, strided) == PCD
+    odd = [_f("x-y", 0), _f("", 4), _f("z", 8, count=2)]
+    rows = pc2.read_points_list(pc2.create_cloud(Header(), odd, XYZ[:, [0, 1, 2, 2]][:2]))
+    assert rows[0]._fields == ("_0", "unnamed_field_1", "z_0", "z_1")  # identifiers namedtuple accepts
+    assert tuple(rows[1]) == (1.0, float(np.float32(1.1)), float(np.float32(1.2)), float(np.float32(1.2)))
