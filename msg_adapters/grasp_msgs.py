@@ -9,7 +9,11 @@ The ``grasps/result`` JSON is the one of INTERFACES.md::
     {"request_id", "prompt", "part", "category", "frame_id", "stamp": {"sec", "nanosec"},
      "ok", "error", "timings": {stage: s},
      "grasps": [{"rank", "pose": [48], "betas": [10], "transl": [3], "fingers": [5],
-                 "wrist_pose": {"position": [3], "orientation_xyzw": [4]}, "scores": {...}}]}
+                 "wrist_pose": {"position": [3], "orientation_xyzw": [4]}, "scores": {...},
+                 "gripper": {"valid", "status", "width", "pose": {"position": [3], "orientation_xyzw": [4]}}}]}
+
+``gripper`` is there when the pipeline made gripper grasps (``GraspSet.gripper``); its PoseArray
+and markers are in :mod:`msg_adapters.gripper_msgs`.
 """
 from __future__ import annotations
 

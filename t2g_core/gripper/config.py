@@ -21,8 +21,9 @@ class GripperConfig:
     approach_distance: how far back along -z the palm travels in the swept-volume check.
     contact_distance: a fingertip this close to the cloud counts as in contact.
     force_n: the force each finger closes with in the simulation check; friction: of the finger pads.
-    rotations_deg, tilts_deg: the candidates tried when the hand's own frame does not fit (turned
-    about the approach axis; approach tilted about the closing axis; degrees).
+    rotations_deg, tilts_deg, depths: the candidates tried when the hand's own frame does not fit
+    (turned about the approach axis; approach tilted about the closing axis; degrees; moved
+    along the approach, m, negative: back towards the palm).
     """
 
     max_width: float = 0.08
@@ -34,17 +35,18 @@ class GripperConfig:
     width_margin: float = 0.005
     clearance: float = 0.01
     approach_distance: float = 0.05
-    contact_distance: float = 0.01
+    contact_distance: float = 0.015
     force_n: float = 70.0
     friction: float = 1.0
-    rotations_deg: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 90.0)
-    tilts_deg: tuple[float, ...] = (0.0, 20.0, -20.0, 40.0, -40.0)
+    rotations_deg: tuple[float, ...] = (0.0, 30.0, -30.0, 60.0, -60.0, 90.0)
+    tilts_deg: tuple[float, ...] = (0.0, 25.0, -25.0)
+    depths: tuple[float, ...] = (0.0, -0.01, -0.02, 0.01, -0.03)
 
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
             values = value if isinstance(value, tuple) else (value,)
-            lowest = -180.0 if f.name.endswith("_deg") else 0.0
+            lowest = -180.0 if f.name.endswith("_deg") else (-1.0 if f.name == "depths" else 0.0)
             if not values or not all(isinstance(v, (int, float)) and lowest <= v < float("inf") for v in values):
                 raise InputError(f"gripper {f.name} must be finite and >= {lowest:g}, got {value!r}")
         if len(self.palm_size) != 3:

@@ -116,22 +116,26 @@ def gripper_from_contacts(contacts: HandContacts) -> tuple[np.ndarray, np.ndarra
     return poses, pairs, has_pair
 
 
-def candidate_frames(base: np.ndarray, anchors: np.ndarray, config: GripperConfig = GripperConfig()) -> np.ndarray:
-    """(G, K, 4, 4) candidate grasp frames with origins at anchors (G, 3) m: base frames (G, 4, 4)
-    turned about their z by each of ``config.rotations_deg``, then their approach tilted about the
-    turned x by each of ``config.tilts_deg``; K = both counts multiplied, ordered by the sum of
-    the two angles' sizes (the base frame first)."""
-    rot, tilt = np.meshgrid(np.asarray(config.rotations_deg, dtype=np.float64),
-                            np.asarray(config.tilts_deg, dtype=np.float64), indexing="ij")
-    order = np.argsort(np.abs(rot).ravel() + np.abs(tilt).ravel(), kind="stable")
+def candidate_frames(base: np.ndarray, config: GripperConfig = GripperConfig()) -> np.ndarray:
+    """(G, K, 4, 4) candidate grasp frames from base frames (G, 4, 4): turned about their z by each
+    of ``config.rotations_deg``, their approach tilted about the turned x by each of
+    ``config.tilts_deg``, their origin moved along the approach by each of ``config.depths``
+    (negative: back towards the palm); K = the three counts multiplied, ordered by the sizes of
+    the two angles (15 degrees weigh as one step along ``depths``), the base frame first."""
+    rot, tilt, depth = np.meshgrid(np.asarray(config.rotations_deg, dtype=np.float64),
+                                   np.asarray(config.tilts_deg, dtype=np.float64),
+                                   np.arange(len(config.depths)), indexing="ij")
+    cost = (np.abs(rot) + np.abs(tilt)) / 15.0 + depth
+    order = np.argsort(cost.ravel(), kind="stable")
     theta, alpha = np.deg2rad(rot.ravel()[order]), np.deg2rad(tilt.ravel()[order])
-    x0, y0, z0 = (base[:, None, :3, i] for i in range(3))
+    push = np.asarray(config.depths, dtype=np.float64)[depth.ravel()[order]]
+    x0, y0, z0, o0 = (base[:, None, :3, i] for i in range(4))
     c, s = np.cos(theta)[None, :, None], np.sin(theta)[None, :, None]
     x, y = c * x0 + s * y0, c * y0 - s * x0                                   # (G, K, 3)
     ca, sa = np.cos(alpha)[None, :, None], np.sin(alpha)[None, :, None]
     z = ca * z0 + sa * y
+    origin = o0 + push[None, :, None] * z
     g, k = x.shape[:2]
-    origin = np.broadcast_to(anchors[:, None], x.shape)
     flat = frames(x.reshape(-1, 3), np.cross(z, x).reshape(-1, 3), z.reshape(-1, 3), origin.reshape(-1, 3))
     return flat.reshape(g, k, 4, 4)
 
@@ -171,10 +175,10 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     """One gripper grasp per hand grasp (vertices (G, V, 3), joints (G, 21, 3) m) on a labelled cloud
     (points (N, 3) m, point_labels (N,) into part_names); ``part`` is the part the prompt named.
 
-    From the hand's frame (``gripper_from_contacts``) the candidates of ``candidate_frames`` are
-    tried in order; each one's origin moves
-    along x to the middle of its ``jaw_span`` and its width is that span plus
-    ``config.width_margin``. The first candidate that fits the gripper, whose centre's nearest
+    From the hand's frame (``gripper_from_contacts``; a centre whose nearest cloud point is not on
+    ``part`` moves to the nearest point that is) the candidates of ``candidate_frames`` are
+    tried in order; each one's origin moves along x to the middle of its ``jaw_span`` and its
+    width is that span plus ``config.width_margin``. The first candidate that fits the gripper, whose centre's nearest
     cloud point lies on ``part`` and whose swept volume is free (``collision_free``, with
     ``field``'s signed distance when given) is the grasp; when none is, the unturned candidate
     is returned with the reason. Same order as the input.
@@ -192,25 +196,34 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     on_part = np.zeros(g_count, dtype=bool)
     code = np.where(has_pair, 1, 0)  # index into _FAILURES / ok, for the candidate reported
     if len(idx) and (labels == target).any():
-        anchors = base[idx, :3, 3]
-        cand = candidate_frames(base[idx], anchors, config)                      # (M, K, 4, 4)
-        m, k = cand.shape[:2]
-        flat = cand.reshape(-1, 4, 4)
-        ends = np.einsum("mpj,mkj->mkp", pairs[idx] - anchors[:, None], cand[:, :, :3, 0]).reshape(-1, 2)
-        lo, hi = jaw_span(flat, np.minimum(ends.min(1), 0.0), np.maximum(ends.max(1), 0.0), pts)
-        flat[:, :3, 3] += 0.5 * (lo + hi)[:, None] * flat[:, :3, 0]
-        width = hi - lo + config.width_margin
-        fits = width <= config.max_width
-        part_ok = labels[tree.query(flat[:, :3, 3], workers=-1)[1]] == target
-        free = np.zeros(len(flat), dtype=bool)
-        test = fits & part_ok
-        if test.any():
-            free[test] = collision_free(flat[test], width[test], pts, field, config)
-        cand_code = np.select([~fits, ~part_ok, ~free], [2, 3, 4], 5).reshape(m, k)
-        pick = np.where((cand_code == 5).any(1), (cand_code == 5).argmax(1), 0)
-        chosen = np.arange(m) * k + pick
-        poses[idx], widths[idx], code[idx] = flat[chosen], width[chosen], cand_code[np.arange(m), pick]
-        on_part[idx] = part_ok[chosen]
+        # a centre whose nearest cloud point is off the named part moves to the part's nearest point
+        start_frames = base[idx].copy()
+        centres = start_frames[:, :3, 3]
+        off = labels[tree.query(centres, workers=-1)[1]] != target
+        if off.any():
+            part_pts = pts[labels == target]
+            centres[off] = part_pts[cKDTree(part_pts).query(centres[off], workers=-1)[1]]
+        cand = candidate_frames(start_frames, config)                            # (M, K, 4, 4)
+        # the first candidate that works, tried a chunk at a time for the grasps still without one
+        found = np.zeros(len(idx), dtype=bool)
+        for start in range(0, cand.shape[1], CANDIDATE_CHUNK):
+            todo = np.flatnonzero(~found) if start else np.arange(len(idx))
+            if not len(todo):
+                break
+            chunk = cand[todo, start:start + CANDIDATE_CHUNK]
+            got_pose, got_width, got_code, got_part = _try_candidates(chunk, pairs[idx[todo]], pts, labels, target,
+                                                                      tree, field, config)
+            ok = got_code == 5
+            pick = np.where(ok.any(1), ok.argmax(1), 0)
+            rows = np.arange(len(todo))
+            if start == 0:  # the base frame's reason stands when nothing works
+                poses[idx], widths[idx] = got_pose[rows, pick], got_width[rows, pick]
+                code[idx], on_part[idx] = got_code[rows, pick], got_part[rows, pick]
+            hit = ok.any(1)
+            sel = idx[todo[hit]]
+            poses[sel], widths[sel] = got_pose[rows[hit], pick[hit]], got_width[rows[hit], pick[hit]]
+            code[sel], on_part[sel] = 5, got_part[rows[hit], pick[hit]]
+            found[todo[hit]] = True
     elif len(idx):
         code[idx] = 3  # the segmenter found no point of the named part
     status = np.asarray(STATUSES_BY_CODE, dtype=object)[code]
@@ -218,6 +231,29 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
 
 
 STATUSES_BY_CODE = ("no_contact", "no_contact", "too_wide", "off_part", "collision", "ok")
+CANDIDATE_CHUNK = 10  # candidate frames per grasp tried at once (memory: grasps x chunk x points)
+
+
+def _try_candidates(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels: np.ndarray, target: int,
+                    tree: cKDTree, field: ObjectField | None, config: GripperConfig):
+    """Candidate frames (M, C, 4, 4) of grasps whose contact pairs are (M, 2, 3): their frames with
+    the origin at the jaws' middle, widths (M, C) m, codes (M, C) (``STATUSES_BY_CODE``) and
+    on-part flags (M, C)."""
+    m, c = cand.shape[:2]
+    flat = cand.reshape(-1, 4, 4).copy()
+    rel = np.repeat(pairs, c, axis=0) - flat[:, None, :3, 3]
+    ends = np.einsum("npj,nj->np", rel, flat[:, :3, 0])                          # (M*C, 2) along x
+    lo, hi = jaw_span(flat, np.minimum(ends.min(1), 0.0), np.maximum(ends.max(1), 0.0), pts)
+    flat[:, :3, 3] += 0.5 * (lo + hi)[:, None] * flat[:, :3, 0]
+    width = hi - lo + config.width_margin
+    fits = width <= config.max_width
+    part_ok = labels[tree.query(flat[:, :3, 3], workers=-1)[1]] == target
+    free = np.zeros(len(flat), dtype=bool)
+    test = fits & part_ok
+    if test.any():
+        free[test] = collision_free(flat[test], width[test], pts, field, config)
+    code = np.select([~fits, ~part_ok, ~free], [2, 3, 4], 5)
+    return (flat.reshape(m, c, 4, 4), width.reshape(m, c), code.reshape(m, c), part_ok.reshape(m, c))
 
 
 def _unit(v: np.ndarray) -> np.ndarray:

@@ -1,0 +1,78 @@
+"""Gripper grasps in the result JSON, as a PoseArray and as box markers (no ROS graph needed)."""
+import json
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+from visualization_msgs.msg import Marker
+
+from msg_adapters.grasp_msgs import grasp_result, result_json
+from msg_adapters.gripper_msgs import gripper_markers, gripper_pose_array
+from t2g_core.gripper import GripperConfig, GripperGrasps, gripper_parts
+
+from .conftest import make_grasps
+
+
+def _with_gripper(num: int = 4):
+    gs = make_grasps(num)
+    rots = Rotation.from_euler("xyz", np.arange(num * 3).reshape(num, 3) * 0.3)
+    poses = np.repeat(np.eye(4)[None], num, axis=0)
+    poses[:, :3, :3] = rots.as_matrix()
+    poses[:, :3, 3] = np.arange(num * 3).reshape(num, 3) * 0.01
+    status = np.array(["ok", "collision", "ok", "no_contact"][:num], dtype=object)
+    poses[status == "no_contact"] = np.nan
+    widths = np.array([0.03, 0.05, 0.07, np.nan][:num])
+    gs.gripper = GripperGrasps(poses, widths, status == "ok", status, status != "no_contact")
+    return gs
+
+
+def test_result_json_has_a_gripper_entry_per_grasp(header):
+    gs = _with_gripper()
+    res = json.loads(result_json(grasp_result(gs, request_id="r", frame_id=header.frame_id, stamp=header.stamp)))
+    entries = [g["gripper"] for g in res["grasps"]]
+    assert [e["valid"] for e in entries] == [True, False, True, False]
+    assert [e["status"] for e in entries] == ["ok", "collision", "ok", "no_contact"]
+    assert entries[0]["width"] == pytest.approx(0.03) and entries[3]["width"] is None
+    np.testing.assert_allclose(entries[2]["pose"]["position"], gs.gripper.poses[2, :3, 3])
+    quat = Rotation.from_quat(entries[2]["pose"]["orientation_xyzw"])
+    np.testing.assert_allclose(quat.as_matrix(), gs.gripper.poses[2, :3, :3], atol=1e-9)
+    assert entries[3]["pose"]["position"] == [None, None, None]  # no pose: null, not NaN
+
+
+def test_result_json_without_gripper_grasps_has_no_entry(grasps, header):
+    res = grasp_result(grasps, request_id="r", frame_id=header.frame_id, stamp=header.stamp)
+    assert all("gripper" not in g for g in res["grasps"])
+
+
+def test_pose_array_holds_the_valid_ones_ranked(header):
+    gs = _with_gripper()
+    msg = gripper_pose_array(gs, header)
+    assert msg.header.frame_id == header.frame_id and msg.header.stamp == header.stamp
+    assert len(msg.poses) == 2
+    for pose, rank in zip(msg.poses, (0, 2)):
+        np.testing.assert_allclose([pose.position.x, pose.position.y, pose.position.z], gs.gripper.poses[rank, :3, 3])
+        q = [pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w]
+        np.testing.assert_allclose(Rotation.from_quat(q).as_matrix(), gs.gripper.poses[rank, :3, :3], atol=1e-9)
+    assert gripper_pose_array(make_grasps(), header).poses == []
+
+
+def test_markers_are_two_fingers_and_a_palm_per_valid_grasp(header):
+    gs = _with_gripper()
+    msg = gripper_markers(gs, header)
+    assert msg.markers[0].action == Marker.DELETEALL
+    boxes = msg.markers[1:]
+    assert [m.id for m in boxes] == [0, 1, 2, 6, 7, 8]  # 3 * rank + part
+    assert all(m.type == Marker.CUBE and m.ns == "gripper" and m.header.frame_id == header.frame_id for m in boxes)
+    cfg = GripperConfig()
+    for m in boxes:
+        rank, k = divmod(m.id, 3)
+        centre, size = gripper_parts(gs.gripper.widths[rank], cfg)[k]
+        pose = gs.gripper.poses[rank]
+        np.testing.assert_allclose([m.pose.position.x, m.pose.position.y, m.pose.position.z],
+                                   pose[:3, 3] + pose[:3, :3] @ centre, atol=1e-9)
+        np.testing.assert_allclose([m.scale.x, m.scale.y, m.scale.z], size)
+    # the fingers' inner faces lie the grasp width apart along the closing axis
+    left, right = boxes[0], boxes[1]
+    gap = np.linalg.norm(np.subtract([right.pose.position.x, right.pose.position.y, right.pose.position.z],
+                                     [left.pose.position.x, left.pose.position.y, left.pose.position.z]))
+    assert gap - cfg.finger_thickness == pytest.approx(gs.gripper.widths[0])
