@@ -24,7 +24,7 @@ import threading
 import time
 import traceback
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -37,7 +37,7 @@ from t2g_core.pipeline.memory import release_free_memory
 from t2g_core.pipeline.process import InferenceProcessError, ProcessSpec, Text2GraspProcess
 from t2g_ros import params, qos
 from t2g_ros.callback_delay import CallbackDelay
-from t2g_ros.node_runner import parse_cli, run_nodes
+from t2g_ros.node_runner import node_main
 from t2g_ros.params import GRASP_NODE_NAME as NODE_NAME
 from t2g_ros.params import GRASP_PARAMS as PARAMS
 from t2g_ros.request_queue import LatestSlot, LatestWinsQueue
@@ -182,10 +182,8 @@ class GraspNode(Node):
         super().destroy_node()
 
 
-def main(args: Sequence[str] | None = None) -> int:
-    argv = parse_cli("t2g-grasp-node", "Text2Grasp grasp node: part-aware hand grasps for point clouds.",
-                     params.help_text(NODE_NAME, PARAMS), args)
-    return run_nodes([GraspNode], argv)
+main = node_main("t2g-grasp-node", "Text2Grasp grasp node: part-aware hand grasps for point clouds.",
+                 GraspNode, NODE_NAME, PARAMS)
 
 
 if __name__ == "__main__":

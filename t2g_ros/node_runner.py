@@ -24,6 +24,8 @@ from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
 from t2g_core.errors import InputError
+from t2g_ros import params
+from t2g_ros.params import ParamSpec
 
 EXIT_BAD_SETUP = 2
 
@@ -62,3 +64,14 @@ def run_nodes(factories: Sequence[Callable[[], Node]], argv: list[str]) -> int:
             node.destroy_node()
         rclpy.try_shutdown()
     return code
+
+
+def node_main(prog: str, description: str, node: type[Node], node_name: str,
+              specs: Sequence[ParamSpec]) -> Callable[[Sequence[str] | None], int]:
+    """The ``main`` of a one-node executable; its ``--help`` lists the node's parameters."""
+
+    def main(args: Sequence[str] | None = None) -> int:
+        argv = parse_cli(prog, description, params.help_text(node_name, specs), args)
+        return run_nodes([node], argv)
+
+    return main

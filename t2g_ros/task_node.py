@@ -22,7 +22,7 @@ import threading
 import time
 import traceback
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 from urllib.parse import urlparse
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -34,7 +34,7 @@ from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
 from t2g_core.errors import InputError
 from t2g_core.tasks import BACKENDS, TaskAnswer, TaskParser, make_task_parser
 from t2g_ros import params, qos
-from t2g_ros.node_runner import parse_cli, run_nodes
+from t2g_ros.node_runner import node_main
 from t2g_ros.params import ParamSpec
 from t2g_ros.request_queue import LatestWinsQueue
 
@@ -172,10 +172,8 @@ class TaskNode(Node):
         super().destroy_node()
 
 
-def main(args: Sequence[str] | None = None) -> int:
-    argv = parse_cli("t2g-task-node", "Text2Grasp task node: task sentences to part prompts.",
-                     params.help_text(NODE_NAME, PARAMS), args)
-    return run_nodes([TaskNode], argv)
+main = node_main("t2g-task-node", "Text2Grasp task node: task sentences to part prompts.",
+                 TaskNode, NODE_NAME, PARAMS)
 
 
 if __name__ == "__main__":

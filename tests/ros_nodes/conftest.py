@@ -34,7 +34,8 @@ from visualization_msgs.msg import MarkerArray
 
 
 ROOT = Path(__file__).parents[2]
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Latched as the nodes publish, with a deep history: results that come close together are all kept.
+LATCHED = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 # Small settings so a request takes well under a second on two CPU cores.
 FAST = {"num_grasps": 2, "diffusion_steps": 4, "opt_iterations": 3, "seed": 0}
@@ -71,9 +72,14 @@ class Graph:
     def log(self, name: str) -> str:
         return (self.tmp / f"{name}.log").read_text(errors="replace")
 
-    def wait_for_log(self, name: str, text: str, timeout: float = 120.0) -> None:
+    def mark(self, name: str) -> int:
+        """The length of a log so far: pass it as ``since`` to wait for what comes after."""
+        return len(self.log(name))
+
+    def wait_for_log(self, name: str, text: str, timeout: float = 120.0, since: int = 0) -> None:
+        """Until ``text`` appears in the log (after its first ``since`` characters)."""
         deadline = time.monotonic() + timeout
-        while text not in self.log(name):
+        while text not in self.log(name)[since:]:
             if self.procs[name].poll() is not None:
                 raise AssertionError(f"{name} exited with {self.procs[name].returncode}:\n{self.log(name)}")
             if time.monotonic() > deadline:
@@ -158,25 +164,49 @@ class Probe:
                 raise AssertionError(f"{topic}: {len(self.msgs[topic])} messages after {timeout} s, expected {n}")
             return list(self.msgs[topic][:n])
 
-    def wait_matched(self, pubs: tuple[str, ...], subs: tuple[str, ...], timeout: float = 30.0) -> None:
-        """Until the named publishers and subscriptions see their peers (both ends are matched)."""
+    def wait_matched(self, pubs: tuple[str, ...], subs: tuple[str, ...], nodes: tuple[str, ...],
+                     timeout: float = 30.0) -> None:
+        """Until the named publishers and subscriptions see their peers, and each of ``nodes`` has
+        matched this probe's endpoints too (a parameter request answered: see :meth:`handshake`)."""
         deadline = time.monotonic() + timeout
         while not (all(self.pubs[p].get_subscription_count() for p in pubs)
                    and all(self.subs[s].get_publisher_count() for s in subs)):
             if time.monotonic() > deadline:
                 raise AssertionError(f"publishers {pubs} / subscriptions {subs} not matched in {timeout} s")
             time.sleep(0.05)
-        time.sleep(0.3)  # the other side finishes matching too
+        for name in nodes:
+            self.handshake(name, max(deadline - time.monotonic(), 1.0))
+
+    def handshake(self, node_name: str, timeout: float = 30.0) -> None:
+        """Until ``node_name`` answers a parameter request. Discovery announces a participant's endpoints
+        in the order they were made, and the parameter client is made after every publisher and
+        subscription of the probe: once the node answers, it has matched all of them."""
+        client = self._param_client(node_name)
+        deadline = time.monotonic() + timeout
+        while not self._answered(client.get_parameters(["use_sim_time"]), 1.0):
+            if time.monotonic() > deadline:
+                raise AssertionError(f"{node_name} answered no parameter request in {timeout} s")
+
+    @staticmethod
+    def _answered(future, timeout: float) -> bool:
+        done = threading.Event()
+        future.add_done_callback(lambda _: done.set())
+        return done.wait(timeout)
+
+    def _param_client(self, node_name: str) -> AsyncParameterClient:
+        if node_name not in self._param_clients:
+            self._param_clients[node_name] = AsyncParameterClient(self.node, node_name)
+        return self._param_clients[node_name]
 
     def send_cloud(self, cloud: PointCloud2, timeout: float = 30.0) -> None:
-        """Publish; a reliable publisher also waits until the node has it, so a prompt sent next
-        cannot overtake it (best effort: a short pause instead)."""
+        """Publish reliable and wait until the node has it, so that a prompt sent next cannot overtake it."""
         pub = self.pubs["object_cloud"]
+        assert pub.qos_profile.reliability == ReliabilityPolicy.RELIABLE, "make the probe with reliable_clouds"
         pub.publish(cloud)
-        if pub.qos_profile.reliability == ReliabilityPolicy.RELIABLE:
-            assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=timeout)), "cloud not acknowledged"
-        else:
-            time.sleep(0.1)
+        deadline = time.monotonic() + timeout
+        # In short waits: rclpy holds the GIL while it waits, and the probe's executor needs it.
+        while not pub.wait_for_all_acked(rclpy.duration.Duration(seconds=0.05)):
+            assert time.monotonic() < deadline, f"cloud not acknowledged in {timeout} s"
 
     def ask(self, prompt: str, *, cloud: PointCloud2 | None = None, timeout: float = 60.0) -> dict:
         """Publish ``cloud`` (if any) then ``prompt``; the next grasps/result, parsed."""
@@ -204,16 +234,11 @@ class Probe:
 
     def set_params(self, node_name: str, values: dict[str, Any], timeout: float = 10.0) -> list:
         """Set parameters through the node's parameter services; the SetParametersResult of each."""
-        if node_name not in self._param_clients:
-            self._param_clients[node_name] = AsyncParameterClient(self.node, node_name)
-        client = self._param_clients[node_name]
+        client = self._param_client(node_name)
         assert client.wait_for_services(timeout), f"no parameter services of {node_name}"
         future = client.set_parameters([Parameter(k, value=v) for k, v in values.items()])
-        deadline = time.monotonic() + timeout
-        while not future.done():
-            if time.monotonic() > deadline:
-                raise AssertionError(f"set_parameters on {node_name} got no answer in {timeout} s")
-            time.sleep(0.02)
+        if not self._answered(future, timeout):
+            raise AssertionError(f"set_parameters on {node_name} got no answer in {timeout} s")
         return list(future.result().results)
 
     def close(self) -> None:

@@ -9,6 +9,7 @@ with its prompt. t2g-launch's tests cover the default sensor-data QoS.
 from __future__ import annotations
 
 import itertools
+import math
 import os
 import re
 import signal
@@ -54,7 +55,8 @@ def probe(ros, graph):
     p = ros.Probe(graph.domain_id, reliable_clouds=True)
     try:
         p.wait_matched(("object_cloud", "grasp_prompt"),
-                       ("/grasps/result", "/grasps/status", "/grasps/joint_states", "/grasps/poses", "/grasps/markers"))
+                       ("/grasps/result", "/grasps/status", "/grasps/joint_states", "/grasps/poses", "/grasps/markers"),
+                       (NODE,))
         yield p
     finally:
         p.close()
@@ -110,7 +112,7 @@ def test_good_request_publishes_every_output_with_the_cloud_header(probe, object
     assert arr.header.frame_id == "cam_optical"
     values = _values(status)
     assert values["num_grasps"] == str(NUM) and values["error"] == ""
-    assert float(values["latency_s"]) > 0 and float(values["max_callback_delay_ms"]) >= 0
+    assert float(values["latency_s"]) > 0 and math.isfinite(float(values["max_callback_delay_ms"]))
 
 
 BAD_CLOUDS = {
@@ -176,32 +178,40 @@ def test_cloud_without_frame_id_gets_the_default(graph, probe, object_points):
     assert "no frame_id" in graph.log("node")
 
 
-def test_waits_for_a_fresh_cloud_else_fails(probe, object_points):
+def _taken(graph, since: int, prompt: str) -> None:
+    """Until the node's worker has taken a request for ``prompt`` (logged after ``since``)."""
+    graph.wait_for_log("node", f": prompt {prompt!r}", timeout=30, since=since)
+
+
+def test_waits_for_a_fresh_cloud_else_fails(graph, probe, object_points):
     assert all(r.successful for r in probe.set_params(NODE, {"max_cloud_age_s": 0, "cloud_wait_timeout_s": 0.3}))
     try:
         res = probe.ask(PROMPT)  # the last cloud is older than the prompt: wait 0.3 s, then fail
         assert res["ok"] is False
         assert res["error"].startswith("no point cloud received on object_cloud within"), res["error"]
         assert probe.set_params(NODE, {"cloud_wait_timeout_s": 10.0})[0].successful
-        n = probe.count("/grasps/result")
+        n, mark = probe.count("/grasps/result"), graph.mark("node")
         probe.pubs["grasp_prompt"].publish(String(data=PROMPT))
-        time.sleep(0.5)
-        probe.send_cloud(_cloud(object_points["mug"], "late_cloud"))  # arrives while the request waits
+        _taken(graph, mark, PROMPT)  # the request waits for a cloud
+        probe.send_cloud(_cloud(object_points["mug"], "late_cloud"))
         res = probe.json_at("/grasps/result", n)
         assert res["ok"] is True and res["frame_id"] == "late_cloud", res["error"]
     finally:
         probe.set_params(NODE, TIMING)
 
 
-def test_a_newer_prompt_supersedes_a_pending_one(probe, object_points):
+def test_a_newer_prompt_supersedes_a_pending_one(graph, probe, object_points):
     # The first request waits for a cloud, so the worker is busy while two more prompts come.
     assert all(r.successful for r in probe.set_params(NODE, {"max_cloud_age_s": 0.0, "cloud_wait_timeout_s": 10.0,
                                                             "queue_size": 1}))
     try:
-        n = probe.count("/grasps/result")
-        for i in range(3):
+        n, mark = probe.count("/grasps/result"), graph.mark("node")
+        probe.pubs["grasp_prompt"].publish(String(data=f"{PROMPT} #0"))
+        _taken(graph, mark, f"{PROMPT} #0")
+        for i in (1, 2):
             probe.pubs["grasp_prompt"].publish(String(data=f"{PROMPT} #{i}"))
-            time.sleep(0.3)
+        # #2 pushed #1 out: its answer comes at once, so #2 is pending before the cloud is sent.
+        assert probe.json_at("/grasps/result", n)["prompt"] == f"{PROMPT} #1"
         probe.send_cloud(_cloud(object_points["mug"]))
         results = [probe.json_at("/grasps/result", n + k) for k in range(3)]
         by_prompt = {r["prompt"]: r for r in results}
@@ -247,7 +257,7 @@ def test_accepted_parameter_changes_take_effect(probe, object_points):
 def test_serves_on_after_its_inference_process_is_killed(graph, probe, object_points, pid_alive):
     child = int(re.search(r"by inference process (\d+)", graph.log("node")).group(1))
     os.kill(child, signal.SIGKILL)
-    time.sleep(0.5)
+    _wait_until(lambda: _reapable(child), f"inference process {child} still exiting after SIGKILL")
     # A new inference process loads the models and answers (minutes on a loaded CI machine).
     res = probe.ask(PROMPT, cloud=_cloud(object_points["mug"]), timeout=300.0)
     assert res["ok"] is True, res["error"]
@@ -261,14 +271,44 @@ def test_sigint_during_a_request_stops_the_node_and_its_inference_process(graph,
     child = int(re.findall(r"by inference process (\d+)", graph.log("node"))[-1])
     assert probe.set_params(NODE, {"num_grasps": 64, "opt_iterations": 1000})[0].successful  # a long request
     probe.send_cloud(_cloud(object_points["mug"]))
+    idle_ticks, mark = _cpu_ticks(child), graph.mark("node")
     probe.pubs["grasp_prompt"].publish(String(data=PROMPT))
-    time.sleep(2.0)  # the request is running
+    _taken(graph, mark, PROMPT)
+    _wait_until(lambda: _cpu_ticks(child) > idle_ticks, "the inference process does not compute")  # running
     assert graph.stop("node", signal.SIGINT) == 0
     assert "Traceback" not in graph.log("node")
-    deadline = time.monotonic() + 10.0
-    while pid_alive(child) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert not pid_alive(child), "the inference process outlived the node"
+    _wait_until(lambda: not pid_alive(child), "the inference process outlived the node")
+
+
+def _proc_stat(pid: int) -> list[str] | None:
+    """Fields of /proc/PID/stat after the command name (state first); None when the process is gone."""
+    try:
+        return open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+    except FileNotFoundError:
+        return None
+
+
+def _reapable(pid: int) -> bool:
+    """Gone, or a zombie whose threads have all exited (its parent can reap it now)."""
+    fields = _proc_stat(pid)
+    try:
+        return fields is None or (fields[0] == "Z" and len(os.listdir(f"/proc/{pid}/task")) == 1)
+    except FileNotFoundError:
+        return True
+
+
+def _cpu_ticks(pid: int) -> int:
+    """User + system CPU time of a live process, in clock ticks."""
+    fields = _proc_stat(pid)
+    assert fields is not None, f"process {pid} is gone"
+    return int(fields[11]) + int(fields[12])
+
+
+def _wait_until(condition, failure: str, timeout: float = 10.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, failure
+        time.sleep(0.02)
 
 
 def test_a_bad_start_parameter_stops_with_a_message(ros, tmp_path):

@@ -69,7 +69,8 @@ def test_node_and_bag_run_give_the_same_result(ros, tmp_path):
         g.wait_for_log("node", "ready", timeout=300)
         probe = ros.Probe(g.domain_id, reliable_clouds=True)
         try:
-            probe.wait_matched(("object_cloud", "grasp_prompt"), ("/grasps/result", "/grasps/status"))
+            probe.wait_matched(("object_cloud", "grasp_prompt"), ("/grasps/result", "/grasps/status"),
+                               ("t2g_grasp_node",))
             live = probe.ask(from_cdr(raw_prompt, String).data, cloud=cloud, timeout=300)
             _, live_status = probe.status_of(live["request_id"])
         finally:

@@ -5,6 +5,8 @@ from rclpy.exceptions import ParameterException
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
+from msg_adapters.grasp_request import RequestOptions
+from t2g_core.errors import InputError
 from t2g_ros import params
 from t2g_ros.params import ParamSpec
 
@@ -36,6 +38,22 @@ def test_descriptors():
 def test_reasons(spec, value, expected):
     got = spec.reason(value)
     assert got == expected if expected is None else expected in got
+
+
+def test_checked_applies_the_node_checks_without_a_node():
+    assert params.checked(SPECS, {"count": 3, "age_s": 2}) == {"count": 3, "age_s": 2.0}
+    for values, pattern in (({"count": 0}, "count must be in 1..10"), ({"count": "3"}, "must be of type int"),
+                            ({"count": True}, "must be of type int"), ({"mode": "medium"}, "mode must be one of"),
+                            ({"age_s": 61}, "must be in 0..60"), ({"colour": "red"}, "unknown setting 'colour'")):
+        with pytest.raises(InputError, match=pattern):
+            params.checked(SPECS, values)
+
+
+def test_the_grasp_node_defaults_are_the_request_defaults():
+    defaults = RequestOptions()
+    request = {s.name: s.default for s in params.GRASP_PARAMS if hasattr(defaults, s.name)}
+    assert RequestOptions.from_values(request) == defaults
+    assert set(request) == set(RequestOptions.__dataclass_fields__)  # every request setting is a parameter
 
 
 def test_help_lists_every_parameter():

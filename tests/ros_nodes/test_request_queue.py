@@ -31,7 +31,10 @@ def test_close_wakes_a_blocked_worker():
     got = []
     worker = threading.Thread(target=lambda: got.append(q.get()))
     worker.start()
-    time.sleep(0.05)
+    deadline = time.monotonic() + 5.0
+    while not q._cond._waiters:  # until the worker waits inside get()
+        assert time.monotonic() < deadline, "the worker never blocked in get()"
+        time.sleep(0.005)
     assert q.close() == []
     worker.join(2.0)
     assert not worker.is_alive() and got == [None]

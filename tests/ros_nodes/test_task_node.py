@@ -32,10 +32,10 @@ class FakeChat(BaseHTTPRequestHandler):
     """POST /v1/chat/completions: answers knife/handle, after ``delay_s`` seconds."""
 
     delay_s = 0.0
-    requests = 0
+    received = threading.Event()  # set by each request
 
     def do_POST(self):  # noqa: N802 (http.server's name)
-        type(self).requests += 1
+        type(self).received.set()
         self.rfile.read(int(self.headers.get("Content-Length", 0)))
         time.sleep(self.delay_s)
         answer = {"category": "knife", "part": "handle", "reason": "cutting needs the handle"}
@@ -97,7 +97,8 @@ def probe(ros, graph):
     try:
         p.wait_matched(("object_cloud", "/task", "/llm/task"),
                        ("/grasp_prompt", "/task/answer", "/task/status", "/grasps/result",
-                        "/llm/grasp_prompt", "/llm/task/answer", "/llm/task/status"))
+                        "/llm/grasp_prompt", "/llm/task/answer", "/llm/task/status"),
+                      ("/t2g_task_node", "/t2g_grasp_node", "/llm/t2g_task_node"))
         yield p
     finally:
         p.close()
@@ -152,8 +153,9 @@ def test_an_ambiguous_task_publishes_no_prompt(probe):
     assert answer["ok"] is True and answer["prompt"] is None and answer["reason"]
     _, status = probe.status_of(answer["request_id"], "/task/status")
     assert status.level == DiagnosticStatus.WARN and answer["reason"] in status.message
-    time.sleep(1.0)
-    assert probe.count("/grasp_prompt") == prompts
+    # Tasks are answered in order and prompts arrive in order: the next task's prompt comes first.
+    assert _ask(probe, CUT)["prompt"] == KNIFE_HANDLE
+    assert probe.wait("/grasp_prompt", prompts + 1)[prompts].data == KNIFE_HANDLE
 
 
 def test_a_bad_task_is_answered_with_an_error(probe):
@@ -187,8 +189,9 @@ def test_a_slow_endpoint_degrades_to_offline_with_a_warning(graph, probe):
     FakeChat.delay_s = 3.0
     try:
         n = probe.count("/llm/task/answer")
+        FakeChat.received.clear()
         probe.pubs["/llm/task"].publish(String(data=CUT))
-        time.sleep(0.1)
+        assert FakeChat.received.wait(10.0), "the endpoint got no request"
         # While the worker waits for the endpoint, the executor still answers at once.
         start = time.monotonic()
         assert probe.set_params("/llm/t2g_task_node", {"retries": 0})[0].successful
