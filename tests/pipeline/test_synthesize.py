@@ -21,8 +21,8 @@ def test_result_fields_shapes_and_frame(pipe, mug_cloud):
     for key in ("penetration_cm", "contact_part", "score"):
         assert len(res.scores[key]) == 6
     assert np.all(np.diff(res.scores["score"]) <= 1e-12)  # ranked best first
-    for stage in ("validate", "parse", "segment", "field", "diffusion", "optimise", "score", "total"):
-        assert res.timings[stage] >= 0
+    stages = ("validate", "parse", "segment", "field", "diffusion", "optimise", "score")
+    assert max(res.timings[stage] for stage in stages) <= res.timings["total"]  # every stage timed within the call
     # hands are near the object, in the input (camera) frame: the cloud is ~0.5 m away
     centre = mug_cloud.mean(0)
     assert np.linalg.norm(res.joints[:, 0] - centre, axis=1).max() < 0.3
