@@ -32,7 +32,7 @@ import torch
 from tqdm import tqdm
 
 from t2g_core.data import manifest as manifest_mod
-from t2g_core.data.grasps.optimise import OptimConfig
+from t2g_core.data.grasps.optimise import SearchConfig
 from t2g_core.data.grasps.scene import HandKit, hand_kit
 from t2g_core.data.grasps.synthesise import synthesise_object
 from t2g_core.domain.npz_io import save_npz, sha256_files
@@ -109,7 +109,7 @@ def build_object(kit: HandKit, job: ObjectJob, preset: BuildPreset, seed: int, k
     grasps = synthesise_object(
         kit, mesh, points, normals, labels, rng,
         grasps_per_part=preset.grasps_per_part, candidates_per_part=preset.candidates_per_part,
-        max_rounds=preset.max_rounds, config=OptimConfig(iterations=preset.iterations),
+        max_rounds=preset.max_rounds, config=SearchConfig(iterations=preset.iterations),
     )
     counts = np.array([[grasps.counts[p][f] for f in COUNT_FIELDS] for p in range(len(mesh.part_names))])
     return Shard(
@@ -118,7 +118,8 @@ def build_object(kit: HandKit, job: ObjectJob, preset: BuildPreset, seed: int, k
         vertices=np.asarray(mesh.vertices, np.float64), faces=np.asarray(mesh.faces, np.int64),
         face_labels=np.asarray(mesh.face_labels, np.int64), vec=grasps.vec, part=grasps.part,
         intended=grasps.intended, types=grasps.types, joints=grasps.joints, pd_cm=grasps.pd_cm,
-        sd_cm=grasps.sd_cm, counts=counts, seconds=time.perf_counter() - start,
+        sd_cm=grasps.sd_cm, palmar=grasps.palmar, counts=counts, mass_kg=grasps.mass_kg,
+        seconds=time.perf_counter() - start,
         cpu_seconds=time.process_time() - cpu, key=key,
     )
 

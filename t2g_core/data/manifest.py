@@ -42,6 +42,7 @@ def quality(shards: list[Shard], grasps_per_part: int) -> dict:
     """Quality statistics of the kept grasps and the filter funnel (see the keys)."""
     pd = np.concatenate([s.pd_cm for s in shards]) if shards else np.zeros(0)
     sd = np.concatenate([s.sd_cm for s in shards]) if shards else np.zeros(0)
+    palmar = np.concatenate([s.palmar for s in shards]) if shards else np.zeros(0)
     funnel = np.sum([s.counts.sum(axis=0) for s in shards], axis=0) if shards else np.zeros(len(COUNT_FIELDS))
     f = dict(zip(COUNT_FIELDS, (int(v) for v in funnel)))
     kept = int(sum(len(s.vec) for s in shards))
@@ -64,7 +65,9 @@ def quality(shards: list[Shard], grasps_per_part: int) -> dict:
         "sd_cm_mean": _stat(sd, np.mean),
         "sd_cm_std": _stat(sd, np.std),
         # Among grasps that reached the labeller: share it assigned to the part they aimed at.
-        "labeller_agreement_pct": 100.0 * f["label"] / f["fingers"] if f["fingers"] else None,
+        "labeller_agreement_pct": 100.0 * f["label"] / f["palmar"] if f["palmar"] else None,
+        "palmar_share_median": _stat(palmar, np.median),
+        "palmar_share_min": _stat(palmar, np.min),
         "acceptance_rate_pct": 100.0 * kept / f["candidates"] if f["candidates"] else None,
         "simulation_pass_pct": 100.0 * f["simulation"] / f["simulated"] if f["simulated"] else None,
         "funnel": f,

@@ -34,8 +34,9 @@ class Shard:
     points/normals (P, 3) float32, labels (P,) int8: surface samples (object frame, m).
     vertices (V, 3) float64, faces (F, 3) int64, face_labels (F,) int64: the centred mesh.
     vec (G, 66) float32, part/intended (G,) int8, types (G,) str, joints (G, 21, 3) float32,
-    pd_cm/sd_cm (G,) float64: kept grasps. counts (num parts, len(COUNT_FIELDS)) int64.
-    seconds / cpu_seconds: wall and CPU time it took; key: the build key.
+    pd_cm/sd_cm (G,) float64, palmar (G,) float64 palmar share of the contact: kept grasps.
+    counts (num parts, len(COUNT_FIELDS)) int64. mass_kg: the object's mass in the filter's
+    simulation. seconds / cpu_seconds: wall and CPU time it took; key: the build key.
     """
 
     obj_id: str
@@ -55,14 +56,16 @@ class Shard:
     joints: np.ndarray
     pd_cm: np.ndarray
     sd_cm: np.ndarray
+    palmar: np.ndarray
     counts: np.ndarray
+    mass_kg: float
     seconds: float
     cpu_seconds: float
     key: str
 
 
 _SCALARS = ("obj_id", "category", "split", "key")
-_FLOATS = ("seconds", "cpu_seconds")
+_FLOATS = ("mass_kg", "seconds", "cpu_seconds")
 
 
 def shard_path(out_dir: Path, obj_id: str) -> Path:

@@ -80,3 +80,22 @@ def palm_vertex_ids(vertices: np.ndarray, normals: np.ndarray, weights: np.ndarr
     keep &= (normals @ n) >= min_facing
     keep &= (s >= 0.05) & (s <= 1.0)
     return np.flatnonzero(keep)
+
+
+def palmar_vertex_mask(vertices: np.ndarray, normals: np.ndarray, weights: np.ndarray, rest_joints: np.ndarray,
+                       frames: np.ndarray, tip_ids: np.ndarray, *, min_facing: float = -0.3) -> np.ndarray:
+    """(V,) bool: the skin a person grasps with, the palm and the finger pads and sides.
+
+    A finger vertex counts when its rest normal does not face away from its
+    bone's flexion direction (``normals @ flex > min_facing``: pads and sides,
+    not the nail or the knuckles' backs); a palm vertex (dominant joint the
+    wrist) when it does not face away from the palm normal; fingertip ids
+    ``tip_ids`` always count. vertices/normals (V, 3) at rest; weights (V, 16);
+    rest_joints (16, 3); frames (15, 3, 3) anatomical frames (row 1 the flexion direction).
+    """
+    dominant = weights.argmax(axis=1)
+    flex = np.concatenate([palm_normal(rest_joints)[None], frames[:, 1]])  # (16, 3) per joint
+    facing = np.einsum("vk,vk->v", normals, flex[dominant])
+    mask = facing > min_facing
+    mask[np.asarray(tip_ids, dtype=np.int64)] = True
+    return mask

@@ -24,17 +24,34 @@ First-order only (no double backward).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import torch
 import torch.nn.functional as F
+import trimesh
 
-from t2g_core.hand.base import FINGERS, NUM_BETAS, NUM_JOINTS, HandOutput
+from t2g_core.hand.base import FINGERS, NUM_BETAS, NUM_JOINTS, NUM_POSE, HandOutput
 from t2g_core.hand.limits import LIMIT_TOLERANCE
 
 # (3, 9): k @ _CROSS is the row-major cross-product matrix [k]x of each row k
 _CROSS = torch.zeros(3, 9)
 for _i, _j, _sign in ((2, 1, -1.0), (1, 2, 1.0), (2, 3, 1.0), (0, 5, -1.0), (1, 6, -1.0), (0, 7, 1.0)):
     _CROSS[_i, _j] = _sign
+
+
+@dataclass(frozen=True)
+class SubsetOutput:
+    """A posed subset: vertices (B, S, 3) m and unit skin normals (B, S, 3) in ``VertexSubset.ids``
+    order, and the full model's joints (B, 21, 3) m."""
+
+    vertices: torch.Tensor
+    normals: torch.Tensor
+    joints: torch.Tensor
+
+    def as_hand_output(self) -> HandOutput:
+        """A HandOutput with the subset as vertices (enough for the joint-based hand losses)."""
+        return HandOutput(vertices=self.vertices, joints=self.joints)
 
 
 def spread_vertex_ids(hand, num: int = 600) -> torch.Tensor:
@@ -101,8 +118,11 @@ def chain_order(parents) -> tuple[list[int], int]:
 
 
 class _Skin(torch.autograd.Function):
-    """pose (B, 48), betas (B, NB), transl (B, 3) -> vertices (B, 3, S) and joints (B, 21, 3) of a
-    VertexSubset, as one node with a written-out backward pass.
+    """pose (B, 48), betas (B, NB), transl (B, 3), root (B, 3, 3) or None -> vertices (B, 3, S),
+    joints (B, 21, 3) and unnormalised skin normals (B, 3, S) of a VertexSubset, as one node
+    with a written-out backward pass. ``root`` replaces the global rotation of ``pose[:, :3]``
+    (an optimiser that composes rotations as matrices); normals are the rest normals turned
+    by each vertex's blended rotation.
 
     smplx skins with A_j = G_j T(-j_j), G_j the joint's world transform. These compose directly:
     A_j = A_parent M_j with M_j = [r_j | j_j - r_j j_j], so the chain is one batched 4 x 4 product
@@ -111,12 +131,14 @@ class _Skin(torch.autograd.Function):
     """
 
     @staticmethod
-    def forward(ctx, pose, betas, transl, sub):
+    def forward(ctx, pose, betas, transl, root, sub):
         b, nj, ns, nc = pose.shape[0], sub.order.shape[0], sub.v_template.shape[1], sub.chains
         full_pose = pose if sub.pose_mean is None else pose + sub.pose_mean
         axis_angle = full_pose.view(b, nj, 3).transpose(0, 1).index_select(0, sub.order)   # (J, B, 3)
         rot, saved_rot = rodrigues(axis_angle.reshape(-1, 3))
         rot = rot.view(nj, b, 3, 3)
+        if root is not None:  # level order starts at the root
+            rot = torch.cat([root.unsqueeze(0), rot[1:]])
         v = sub.v_template + (betas @ sub.shapedirs).view(b, 3, ns)                 # shaped rest vertices
         joints = (sub.j_template + (betas @ sub.j_dirs).view(b, nj, 3)).transpose(0, 1).contiguous()  # (J, B, 3)
         if sub.posedirs is not None:
@@ -132,15 +154,16 @@ class _Skin(torch.autograd.Function):
         blend = (skin.reshape(nj, b * 12).T @ sub.weights_t).view(b, 3, 4, ns)
         homo = F.pad(v, (0, 0, 0, 1), value=1.0)                                        # (B, 4, S)
         verts = (blend * homo.unsqueeze(1)).sum(2) + transl.unsqueeze(-1)
+        normals = (blend[:, :, :3] * sub.rest_normals).sum(2)                            # (B, 3, S)
         posed = (skin[..., :3] @ joints.unsqueeze(-1)).squeeze(-1) + skin[..., 3]         # (J, B, 3)
         posed = posed.index_select(0, sub.unorder).transpose(0, 1) + transl.unsqueeze(1)
         ctx.save_for_backward(rot, joints, local, world, blend, homo, *saved_rot)
-        ctx.sub = sub
-        return verts, torch.cat([posed, verts[:, :, sub.anchors].transpose(1, 2)], 1)
+        ctx.sub, ctx.has_root = sub, root is not None
+        return verts, torch.cat([posed, verts[:, :, sub.anchors].transpose(1, 2)], 1), normals
 
     @staticmethod
     @torch.autograd.function.once_differentiable
-    def backward(ctx, g_verts, g_joints):
+    def backward(ctx, g_verts, g_joints, g_normals):
         rot, joints, local, world, blend, homo, *saved_rot = ctx.saved_tensors
         sub = ctx.sub
         nj, b, ns, nc = rot.shape[0], rot.shape[1], homo.shape[-1], sub.chains
@@ -148,6 +171,8 @@ class _Skin(torch.autograd.Function):
         g_posed = g_joints[:, :nj].transpose(0, 1).index_select(0, sub.order)          # (J, B, 3)
         g_transl = g_verts.sum(-1) + g_posed.sum(0)
         g_blend = g_verts.unsqueeze(2) * homo.unsqueeze(1)                               # (B, 3, 4, S)
+        if g_normals is not None:
+            g_blend[:, :, :3] += g_normals.unsqueeze(2) * sub.rest_normals
         g_skin = (sub.weights_t @ g_blend.reshape(b * 12, ns).T).view(nj, b, 3, 4)
         g_v = (blend[:, :, :3] * g_verts.unsqueeze(2)).sum(1)                            # (B, 3, S)
         # posed = R j + t of A_j
@@ -172,10 +197,14 @@ class _Skin(torch.autograd.Function):
         if sub.posedirs is not None:
             g_flat = (g_v.reshape(b, -1) @ sub.posedirs.T).view(b, nj - 1, 3, 3).transpose(0, 1)
             g_rot = g_rot + F.pad(g_flat, (0, 0, 0, 0, 0, 0, 1, 0)).index_select(0, sub.order)
+        g_root = None
+        if ctx.has_root:
+            g_root = g_rot[0].clone()
+            g_rot[0] = 0.0  # the pose's own global rotation was not used
         g_pose = rodrigues_backward(g_rot.reshape(-1, 3, 3), saved_rot).view(nj, b, 3)
         g_pose = g_pose.index_select(0, sub.unorder).transpose(0, 1).reshape(b, -1)
         g_betas = g_v.reshape(b, -1) @ sub.shapedirs.T + g_j.transpose(0, 1).reshape(b, -1) @ sub.j_dirs.T
-        return g_pose, g_betas, g_transl, None
+        return g_pose, g_betas, g_transl, g_root, None
 
 
 class _Limits(torch.autograd.Function):
@@ -253,6 +282,11 @@ class VertexSubset(torch.nn.Module):
         self.register_buffer("weights_t", layer.lbs_weights[ids][:, self.order].T.contiguous())       # (J, S)
         where = torch.full((nv,), -1, dtype=torch.long, device=dev)
         where[ids] = torch.arange(len(ids), device=dev)
+        self.register_buffer("where", where)
+        with torch.no_grad():
+            rest = hand(torch.zeros(1, NUM_POSE, device=dev)).vertices[0].cpu().numpy().astype(np.float64)
+        normals = trimesh.Trimesh(rest, hand.faces_np, process=False).vertex_normals[ids.cpu().numpy()]
+        self.register_buffer("rest_normals", torch.as_tensor(normals.T, dtype=torch.float32, device=dev).contiguous())
         self.register_buffer("anchors", where[hand.tip_anchor_ids])
         self._tips = {n: where[v] for n, v in hand.tip_vertex_ids.items()}
         if (self.anchors < 0).any() or any((t < 0).any() for t in self._tips.values()):
@@ -284,8 +318,26 @@ class VertexSubset(torch.nn.Module):
         b = pose.shape[0]
         betas = pose.new_zeros(b, NUM_BETAS) if betas is None else betas
         transl = pose.new_zeros(b, 3) if transl is None else transl
-        verts, joints = _Skin.apply(pose, betas, transl, self)
+        verts, joints, _ = _Skin.apply(pose, betas, transl, None, self)
         return HandOutput(vertices=verts.transpose(1, 2), joints=joints)
+
+    def posed(self, pose: torch.Tensor, betas: torch.Tensor, transl: torch.Tensor,
+              root: torch.Tensor | None = None) -> SubsetOutput:
+        """Vertices, unit skin normals and joints; ``root`` (B, 3, 3) replaces ``pose[:, :3]``'s
+        global rotation (about the root joint, as the pose's own would turn)."""
+        verts, joints, normals = _Skin.apply(pose, betas, transl, root, self)
+        return SubsetOutput(verts.transpose(1, 2), F.normalize(normals, dim=1).transpose(1, 2), joints)
+
+    def rows(self, vertex_ids) -> torch.Tensor:
+        """(N,) rows of this subset holding the hand vertices ``vertex_ids``; ValueError if one is absent."""
+        rows = self.where[torch.as_tensor(np.asarray(vertex_ids).reshape(-1), dtype=torch.long, device=self.where.device)]
+        if (rows < 0).any():
+            raise ValueError("some vertices are not in the subset")
+        return rows
+
+    def root_joint(self, betas: torch.Tensor) -> torch.Tensor:
+        """(B, 3) m the rest position of the root joint for shapes ``betas`` (B, 10)."""
+        return self.j_template[0] + betas @ self.j_dirs[:, :3]
 
     def limit_loss(self, pose: torch.Tensor) -> torch.Tensor:
         """(B,) the hand's ``limit_loss`` (rad^2)."""

@@ -7,7 +7,7 @@ per-grasp numpy arrays (cm, cm^3) or a percent; ``summarise`` turns pooled
 per-grasp arrays into one ``t2g eval`` row. Pass one ``ObjectCache`` to
 reuse per-object work (voxels, convex parts, proximity) across calls.
 """
-from t2g_core.metrics.contact import contact_ratio, fingers_in_contact, grasp_in_contact
+from t2g_core.metrics.contact import contact_ratio, fingers_in_contact, grasp_in_contact, vertices_in_contact
 from t2g_core.metrics.diversity import diversity
 from t2g_core.metrics.gripper_simulation import gripper_hold, object_mass_kg
 from t2g_core.metrics.intersection_volume import solid_intersection_volume_cm3
@@ -33,4 +33,5 @@ __all__ = [
     "simulation_displacement_cm",
     "solid_intersection_volume_cm3",
     "summarise",
+    "vertices_in_contact",
 ]

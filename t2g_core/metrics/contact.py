@@ -27,6 +27,23 @@ def _touching(points: np.ndarray, obj_mesh: PartMesh, threshold_m: float, object
     return touch.reshape(points.shape[:2])
 
 
+def vertices_in_contact(
+    hand_verts,
+    obj_mesh: PartMesh,
+    threshold_m: float = CONTACT_THRESHOLD_M,
+    *,
+    cache: ObjectCache | None = None,
+) -> np.ndarray:
+    """(G, V) bool: each hand vertex lies inside the object or within ``threshold_m`` (default 5 mm) of it.
+
+    hand_verts: (G, V, 3) or (V, 3) m in the object's frame; distances are exact.
+    """
+    verts = validation.hand_vertices(hand_verts)
+    thr = validation.threshold(threshold_m, "threshold_m")
+    with cache_or_temporary(cache) as objects:
+        return _touching(verts, obj_mesh, thr, objects)
+
+
 def grasp_in_contact(
     hand_verts,
     obj_mesh: PartMesh,
@@ -38,10 +55,7 @@ def grasp_in_contact(
 
     hand_verts: (G, V, 3) or (V, 3) m in the object's frame; distances are exact.
     """
-    verts = validation.hand_vertices(hand_verts)
-    thr = validation.threshold(threshold_m, "threshold_m")
-    with cache_or_temporary(cache) as objects:
-        return _touching(verts, obj_mesh, thr, objects).any(axis=1)
+    return vertices_in_contact(hand_verts, obj_mesh, threshold_m, cache=cache).any(axis=1)
 
 
 def contact_ratio(

@@ -43,7 +43,7 @@ def _gravity(direction: Sequence[float]) -> list[float]:
 
 def _displacement_m(
     client: int, hand: np.ndarray, indices: list[int], parts: ConvexDecomposition, gravity: list[float],
-    stop_above_m: float,
+    stop_above_m: float, mass_kg: float,
 ) -> float:
     """One grasp from a clean world: distance (m) the object's centre of mass moves; stops early
     (returning the distance so far) once it exceeds ``stop_above_m``."""
@@ -70,7 +70,7 @@ def _displacement_m(
     )
     start = parts.centre_of_mass.tolist()
     obj_body = pybullet.createMultiBody(
-        baseMass=OBJECT_MASS_KG, baseCollisionShapeIndex=obj_shape, basePosition=start, physicsClientId=client
+        baseMass=mass_kg, baseCollisionShapeIndex=obj_shape, basePosition=start, physicsClientId=client
     )
     pybullet.changeDynamics(
         obj_body, -1, lateralFriction=OBJECT_FRICTION, restitution=OBJECT_RESTITUTION, physicsClientId=client
@@ -96,6 +96,7 @@ def simulation_displacement_cm(
     cache: ObjectCache | None = None,
     progress: bool = False,
     stop_above_cm: float = math.inf,
+    mass_kg: float = OBJECT_MASS_KG,
 ) -> np.ndarray:
     """Per-grasp simulation displacement in cm, shape (G,).
 
@@ -112,7 +113,11 @@ def simulation_displacement_cm(
     moved further, and reports that partial distance (a lower bound, above
     the limit). A falling object passes 2 cm after about 15 of the 35 steps,
     so a filter rejects it at half the cost. Metrics leave it at infinity.
+    mass_kg: the object's mass; the protocol's 1 kg unless a caller (the
+    ground-truth filter) simulates a realistic mass.
     """
+    if not (math.isfinite(mass_kg) and mass_kg > 0):
+        raise InputError(f"mass_kg must be a positive number of kilograms, got {mass_kg!r}")
     verts = validation.hand_vertices(hand_verts)
     faces = validation.hand_faces(hand_faces, verts.shape[1], closed=False)
     gravity = _gravity(gravity_dir)
@@ -128,7 +133,7 @@ def simulation_displacement_cm(
         try:
             for g, hand in enumerate(tqdm(verts, desc="simulation", unit="grasp", disable=not progress)):
                 try:
-                    moved = _displacement_m(client, hand, indices, parts, gravity, stop_above_cm / 100.0)
+                    moved = _displacement_m(client, hand, indices, parts, gravity, stop_above_cm / 100.0, mass_kg)
                 except pybullet.error:
                     continue
                 if math.isfinite(moved):

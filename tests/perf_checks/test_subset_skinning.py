@@ -1,6 +1,8 @@
 """VertexSubset's written-out skinning, limits and self-collision equal smplx's full model and the hand's losses."""
 import pytest
 import torch
+import trimesh
+from scipy.spatial.transform import Rotation
 from smplx.lbs import batch_rodrigues
 
 from t2g_core.hand import load_hand
@@ -82,3 +84,50 @@ def test_chain_order_lists_a_root_and_equal_chains_level_by_level():
     for bad in ([-1, 2, 0], [-1, 0, 1, 1], [-1, 0, 0, 1]):  # child first, branching chain, unequal chains
         with pytest.raises(ValueError):
             chain_order(bad)
+
+
+def _rotations(rng, b, dtype=torch.float32):
+    return batch_rodrigues(torch.randn(b, 3, generator=rng).to(dtype))
+
+
+@pytest.mark.parametrize("which", ["openhand", "mano_hand"])
+def test_posed_with_a_root_matrix_equals_the_full_model(which, request, rng):
+    """``posed(root=R)`` turns the hand about its root joint as the pose's own global rotation would."""
+    hand = request.getfixturevalue(which)
+    ids = spread_vertex_ids(hand, 300)
+    sub = VertexSubset(hand, ids)
+    pose, betas, transl = _params(rng, 5)
+    root = _rotations(rng, 5)
+    as_pose = pose.clone()
+    as_pose[:, :3] = torch.as_tensor(Rotation.from_matrix(root.double().numpy()).as_rotvec(), dtype=torch.float32)
+    full = hand(as_pose, betas, transl)
+    out = sub.posed(pose, betas, transl, root=root)  # pose[:, :3] is ignored
+    assert torch.allclose(out.vertices, full.vertices[:, ids], atol=2e-6)
+    assert torch.allclose(out.joints, full.joints, atol=2e-6)
+    # the root joint does not move under the root rotation: at rest pose it is rest_root + transl
+    rest = hand(torch.zeros_like(pose), betas, torch.zeros_like(transl)).joints[:, 0]
+    assert torch.allclose(sub.root_joint(betas), rest, atol=1e-6)
+    assert torch.allclose(out.normals.norm(dim=-1), torch.ones(5, len(ids)), atol=1e-5)
+    if which != "openhand":
+        return  # the synthetic MANO file's skin is no smooth surface: its mesh normals say little
+    # a real hand's skin normals stay close to the posed mesh's own vertex normals
+    mesh_n = torch.as_tensor(trimesh.Trimesh(full.vertices[1].double().numpy(), hand.faces_np,
+                                             process=False).vertex_normals[ids.numpy()], dtype=torch.float32)
+    assert (out.normals[1] * mesh_n).sum(-1).median() > 0.95
+
+
+def test_posed_gradients_pass_gradcheck_in_double(rng):
+    hand = load_hand("openhand")
+    sub = VertexSubset(hand, spread_vertex_ids(hand, 12)).double()
+    pose, betas, transl = (x[:3].double().requires_grad_(True) for x in _params(rng, 3))
+    root = _rotations(rng, 3, torch.float64).requires_grad_(True)
+
+    def skin(p, b, t, r):
+        out = sub.posed(p, b, t, root=r)
+        return out.vertices, out.joints, out.normals
+
+    assert torch.autograd.gradcheck(skin, (pose, betas, transl, root))
+    g = torch.autograd.grad(skin(pose, betas, transl, root)[0].sum(), pose)[0]
+    assert torch.equal(g[:, :3], torch.zeros_like(g[:, :3]))  # the replaced rotation gets no gradient
+    with pytest.raises(ValueError, match="not in the subset"):
+        sub.rows([int(torch.argmax((~torch.isin(torch.arange(hand.num_vertices), sub.ids)).int()))])

@@ -28,8 +28,8 @@ from dataclasses import dataclass
 
 import torch
 
-from t2g_core.data.grasps.hand_subset import SubsetOutput
 from t2g_core.data.grasps.scene import SDF, HandKit, ObjectScene
+from t2g_core.hand.subset import SubsetOutput
 
 CLOSE_M = 0.01  # alignment counts fully within about this distance
 LABEL_MARGIN_M = 0.008  # a little beyond the labeller's 5 mm contact distance
@@ -125,7 +125,7 @@ def grasp_energy(kit: HandKit, scene: ObjectScene, spec: BatchSpec, world: Subse
     radii = torch.cat([proxies.radii, kit.palm_radius])
     gap = torch.cdist(centres, near_points)  # (B, K, M)
     terms["inside"] = w.inside * torch.relu(radii[None, :, None] - gap).sum((1, 2))
-    terms["self"] = w.self * kit.hand.self_collision_loss(hand_out)
+    terms["self"] = w.self * kit.subset.self_collision_loss(hand_out)
     terms["prior"] = w.prior * (spec.prior_weight * (q - spec.q_pre) ** 2).sum(1)
     terms["total"] = sum(terms.values())
     return terms

@@ -10,9 +10,15 @@ on grasps that passed the earlier ones):
    below ``max_resting``: a hand the object merely rests on passes a
    simulation under one fixed gravity, the test's known false positive;
 3. at least ``min_fingers`` of its type's fingers touch the object;
-4. the contact labeller names the part it aimed at;
-5. simulation displacement (PyBullet protocol, gravity -z) <= ``max_sd_cm`` (a simulation
-   stops once the object has moved further; ``sd_cm`` of a rejected grasp is then a lower bound).
+4. the hand touches with its palmar side, as people do: at least ``min_palmar``
+   of the hand vertices in contact (inside the object or within ``CONTACT_M``)
+   lie on the palm or the finger pads and sides, not the back of the hand or
+   the knuckles (``t2g_core.hand.regions.palmar_vertex_mask``);
+5. the contact labeller names the part it aimed at;
+6. simulation displacement (PyBullet protocol, gravity -z) <= ``max_sd_cm``, with
+   the object at ``mass_kg`` (the filter weighs objects realistically,
+   ``t2g_core.data.grasps.mass``; the metric keeps the protocol's 1 kg). A simulation
+   stops once the object has moved further; ``sd_cm`` of a rejected grasp is then a lower bound.
 
 The simulation is by far the slowest test, so with a ``quota`` it runs per
 part in ``priority`` order, in small chunks, only until that part has its
@@ -34,9 +40,10 @@ from t2g_core.metrics import (
     fingers_in_contact,
     penetration_depth_cm,
     simulation_displacement_cm,
+    vertices_in_contact,
 )
 
-STAGES = ("penetration", "balance", "fingers", "label", "simulation")
+STAGES = ("penetration", "balance", "fingers", "palmar", "label", "simulation")
 CONTACT_M = 0.005
 GRAVITY = np.array([0.0, 0.0, -1.0])  # the simulation's gravity direction (object frame)
 
@@ -44,24 +51,27 @@ GRAVITY = np.array([0.0, 0.0, -1.0])  # the simulation's gravity direction (obje
 @dataclass(frozen=True)
 class FilterLimits:
     """Acceptance limits: penetration depth and simulation displacement (cm); length of the
-    mean contact normal and its component along gravity (0..1)."""
+    mean contact normal and its component along gravity (0..1); palmar share of the contact (0..1)."""
 
     max_pd_cm: float = 0.5
     max_sd_cm: float = 2.0
     max_imbalance: float = 0.8
     max_resting: float = 0.45
+    min_palmar: float = 0.9
 
 
 @dataclass
 class Verdict:
     """Per grasp (G,): pd_cm, contact_normal (G, 3) mean contact normal (``mean_contact_normal``),
-    fingers (G, 5) 0/1, label (part index, -1 none; -2 not tested),
+    fingers (G, 5) 0/1, palmar: share of the contact on the palmar side (NaN: not tested or
+    no contact), label (part index, -1 none; -2 not tested),
     sd_cm (NaN where not simulated); passed: stage -> (G,) bool, still in after that stage
     (``passed["simulation"]`` are the kept grasps)."""
 
     pd_cm: np.ndarray
     contact_normal: np.ndarray
     fingers: np.ndarray
+    palmar: np.ndarray
     label: np.ndarray
     sd_cm: np.ndarray
     passed: dict[str, np.ndarray]
@@ -84,6 +94,8 @@ def judge(
     obj_normals: np.ndarray,
     obj_labels: np.ndarray,
     *,
+    palmar_mask: np.ndarray,
+    mass_kg: float,
     cache: ObjectCache,
     limits: FilterLimits = FilterLimits(),
     quota: dict[int, int] | None = None,
@@ -98,7 +110,8 @@ def judge(
     each grasp's type; min_fingers: (G,) how many of them must touch;
     opposition: (G,) bool, the type holds by opposition; obj_points (P, 3) m,
     obj_normals (P, 3), obj_labels (P,): the object's labelled surface points
-    (the dataset's own, which the labeller counts). quota: part index ->
+    (the dataset's own, which the labeller counts). palmar_mask: (V,) bool, the
+    hand's palmar-side vertices; mass_kg: the object's mass in the simulation. quota: part index ->
     grasps wanted (None: simulate every survivor); budget: part index -> most
     simulations to run (None: no limit); priority: (G,) lower first.
     """
@@ -113,6 +126,12 @@ def judge(
     fingers = fingers_in_contact(vertices, tip_ids, mesh, cache=cache).astype(np.int8)
     ok &= (fingers * type_fingers).sum(1) >= min_fingers
     passed["fingers"] = ok.copy()
+    palmar = np.full(g, np.nan)
+    idx = np.flatnonzero(ok)
+    if len(idx):
+        palmar[idx] = palmar_share(vertices[idx], palmar_mask, mesh, cache)
+    ok &= np.nan_to_num(palmar, nan=0.0) >= limits.min_palmar
+    passed["palmar"] = ok.copy()
     label = np.full(g, -2, dtype=np.int64)
     idx = np.flatnonzero(ok)
     if len(idx):
@@ -130,12 +149,23 @@ def judge(
             n = min(want - held + 2, left)
             chunk, queue = queue[:n], queue[n:]
             sd[chunk] = simulation_displacement_cm(vertices[chunk], faces, mesh, cache=cache,
-                                                   stop_above_cm=limits.max_sd_cm)
+                                                   stop_above_cm=limits.max_sd_cm, mass_kg=mass_kg)
             held += int((sd[chunk] <= limits.max_sd_cm).sum())
             left -= len(chunk)
     ok &= np.nan_to_num(sd, nan=np.inf) <= limits.max_sd_cm
     passed["simulation"] = ok
-    return Verdict(pd, normal, fingers, label, sd, passed)
+    return Verdict(pd, normal, fingers, palmar, label, sd, passed)
+
+
+def palmar_share(vertices: np.ndarray, palmar_mask: np.ndarray, mesh: PartMesh, cache: ObjectCache) -> np.ndarray:
+    """(G,) share of each hand's contact vertices (inside or within ``CONTACT_M`` of the object)
+    that lie on the palmar side (``palmar_mask`` (V,) bool); NaN for a hand without contact."""
+    touch = vertices_in_contact(vertices, mesh, CONTACT_M, cache=cache)
+    total = touch.sum(axis=1)
+    share = np.full(len(vertices), np.nan)
+    has = total > 0
+    share[has] = (touch[has] & palmar_mask[None]).sum(axis=1) / total[has]
+    return share
 
 
 def mean_contact_normal(vertices: np.ndarray, obj_points: np.ndarray, obj_normals: np.ndarray) -> np.ndarray:

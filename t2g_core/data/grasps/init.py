@@ -19,12 +19,12 @@ import trimesh
 
 from t2g_core.data.grasps.approach import frame_rotations, palm_frames, sample_approaches
 from t2g_core.data.grasps.energy import BatchSpec
-from t2g_core.data.grasps.hand_subset import SubsetOutput
 from t2g_core.data.grasps.optimise import HandState, place, pose_local
 from t2g_core.data.grasps.part_shape import PartShape
 from t2g_core.data.grasps.scene import HandKit, ObjectScene
 from t2g_core.data.grasps.synergy import PARAMS, synergy_vector
 from t2g_core.data.grasps.types import GraspType
+from t2g_core.hand.subset import SubsetOutput
 
 SWEEP = (0.12, -0.04)  # stand-offs (m) of the grasp centre from the target, far to near
 SWEEP_STEPS = 17

@@ -24,9 +24,9 @@ from scipy.spatial.transform import Rotation
 from smplx.lbs import batch_rodrigues
 
 from t2g_core.data.grasps.energy import BatchSpec, EnergyWeights, grasp_energy
-from t2g_core.data.grasps.hand_subset import SubsetOutput
 from t2g_core.data.grasps.scene import HandKit, ObjectScene
 from t2g_core.data.grasps.synergy import synergy_to_angles
+from t2g_core.hand.subset import SubsetOutput
 
 NEAR_POINTS = 192  # object points per hand for the inside test, refreshed every REFRESH steps
 REFRESH = 10
@@ -54,8 +54,9 @@ class HandState:
 
 
 @dataclass(frozen=True)
-class OptimConfig:
-    """Steps and step sizes (per step: m, rad, rad) of the optimiser."""
+class SearchConfig:
+    """Steps and step sizes (per step: m, rad, rad) of the ground-truth grasp search (not the
+    pipeline's contact optimisation, ``t2g_core.optim.OptimConfig``)."""
 
     iterations: int = 100
     lr_position: float = 0.002
@@ -71,12 +72,12 @@ def pose_local(kit: HandKit, q: torch.Tensor, betas: torch.Tensor) -> SubsetOutp
     """The hand subset in the hand's own frame (no global rotation, no translation)."""
     angles = synergy_to_angles(q)
     pose = kit.hand.anatomical_to_pose(angles)
-    return kit.subset(pose, betas, torch.zeros_like(betas[:, :3]))
+    return kit.subset.posed(pose, betas, torch.zeros_like(betas[:, :3]))
 
 
 def root_joint(kit: HandKit, betas: torch.Tensor) -> torch.Tensor:
     """(B, 3) the root joint J0 in the hand's own frame (it depends on the shape only)."""
-    return kit.subset.j_template[0] + betas @ kit.subset.j_shapedirs[0].T
+    return kit.subset.root_joint(betas)
 
 
 def pose_world(kit: HandKit, q: torch.Tensor, betas: torch.Tensor, rot: torch.Tensor, centre: torch.Tensor,
@@ -86,7 +87,7 @@ def pose_world(kit: HandKit, q: torch.Tensor, betas: torch.Tensor, rot: torch.Te
     pose = kit.hand.anatomical_to_pose(synergy_to_angles(q))
     j0 = root_joint(kit, betas)
     transl = torch.einsum("bij,bj->bi", rot, j0 - centre) + position - j0
-    return kit.subset(pose, betas, transl, root=rot)
+    return kit.subset.posed(pose, betas, transl, root=rot)
 
 
 def place(local: SubsetOutput, rot: torch.Tensor, centre: torch.Tensor, position: torch.Tensor) -> SubsetOutput:
@@ -106,7 +107,7 @@ def _near_points(scene: ObjectScene, world: SubsetOutput) -> torch.Tensor:
     return scene.points[idx]
 
 
-def optimise(kit: HandKit, scene: ObjectScene, spec: BatchSpec, state: HandState, cfg: OptimConfig,
+def optimise(kit: HandKit, scene: ObjectScene, spec: BatchSpec, state: HandState, cfg: SearchConfig,
              restart: Callable[[torch.Tensor], HandState] | None = None) -> tuple[HandState, dict[str, torch.Tensor]]:
     """Run the optimiser; returns the final states and the final energy terms (B,) (no grad).
 

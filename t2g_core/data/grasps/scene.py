@@ -16,15 +16,16 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 import trimesh
+from scipy.ndimage import distance_transform_edt
 from scipy.spatial import cKDTree
 
 from t2g_core.data.grasps.contact_regions import contact_groups
-from t2g_core.data.grasps.hand_subset import SubsetHand
 from t2g_core.data.grasps.synergy import synergy_limits
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.geometry.sdf import SDFGrid
 from t2g_core.hand.base import DIGIT_JOINTS
-from t2g_core.hand.regions import palm_normal
+from t2g_core.hand.regions import palm_normal, palmar_vertex_mask
+from t2g_core.hand.subset import VertexSubset
 
 PENETRATION_VERTICES = 300  # skin vertices checked against the object SDF in the inner loop
 GRID_PADDING_M = 0.04  # beyond it the grids extrapolate by the distance to their box
@@ -84,6 +85,25 @@ class ObjectScene:
 
 SDF = 0
 NO_OTHER_PART_M = 1.0  # "distance to the other parts" of a one-part object
+EXACT_BAND_M = 0.03  # part distances are exact this close to the part; farther they only guide
+
+
+def part_distance(points: np.ndarray, lattice: np.ndarray, shape: tuple[int, int, int], lo: np.ndarray,
+                  spacing: float) -> np.ndarray:
+    """Distance (m) from each lattice point (shape) to the nearest of ``points`` (N, 3).
+
+    Exact within ``EXACT_BAND_M`` (a bounded nearest-neighbour query, which
+    prunes far queries early); beyond it, the Euclidean distance transform
+    to the lattice cells holding the points, which is within a cell of the
+    truth and never below the band, so the field stays continuous enough to
+    pull a far hand towards the part.
+    """
+    exact, _ = cKDTree(points).query(lattice, distance_upper_bound=EXACT_BAND_M)
+    cells = np.clip(np.rint((points - lo) / spacing).astype(np.int64), 0, np.array(shape) - 1)
+    empty = np.ones(shape, dtype=bool)
+    empty[tuple(cells.T)] = False
+    far = np.maximum(distance_transform_edt(empty) * spacing, EXACT_BAND_M).reshape(-1)
+    return np.where(np.isfinite(exact), exact, far).reshape(shape)
 
 
 def object_scene(mesh: PartMesh, points: np.ndarray, labels: np.ndarray, num_parts: int,
@@ -97,7 +117,7 @@ def object_scene(mesh: PartMesh, points: np.ndarray, labels: np.ndarray, num_par
     def distance(mask: np.ndarray) -> np.ndarray:
         if not mask.any():
             return np.full(shape, NO_OTHER_PART_M)
-        return cKDTree(points[mask]).query(lattice)[0].reshape(shape)
+        return part_distance(points[mask], lattice, shape, sdf.lo.numpy(), sdf.spacing)
 
     channels = [sdf.values.numpy()]
     channels += [distance(labels == p) for p in range(num_parts)]
@@ -120,7 +140,7 @@ class HandKit:
     """
 
     hand: torch.nn.Module
-    subset: SubsetHand
+    subset: VertexSubset
     groups: tuple[str, ...]
     cand_rows: torch.Tensor
     cand_group: torch.Tensor
@@ -131,6 +151,7 @@ class HandKit:
     q_upper: torch.Tensor
     local_palm: np.ndarray
     local_fingers: np.ndarray
+    palmar: np.ndarray
 
     def group_index(self, name: str) -> int:
         return self.groups.index(name)
@@ -151,8 +172,10 @@ def hand_kit(hand: torch.nn.Module) -> HandKit:
     rest_v = rest.vertices[0].numpy().astype(np.float64)
     rest_j = rest.joints[0].numpy().astype(np.float64)
     spread = np.linspace(0, hand.num_vertices - 1, PENETRATION_VERTICES).astype(np.int64)
-    subset = SubsetHand(hand, np.union1d(np.concatenate([groups[n] for n in names]), spread))
-    rows = [subset.index(groups[n]) for n in names]
+    tips = np.concatenate([v.cpu().numpy() for v in hand.tip_vertex_ids.values()])
+    ids = np.unique(np.concatenate([groups[n] for n in names] + [spread, tips, hand.tip_anchor_ids.cpu().numpy()]))
+    subset = VertexSubset(hand, torch.as_tensor(ids))
+    rows = [subset.rows(groups[n]) for n in names]
     width = max(len(r) for r in rows)
     cand_rows = torch.cat([r[torch.arange(width) % len(r)] for r in rows])
     cand_group = torch.arange(len(rows)).repeat_interleave(width)
@@ -166,9 +189,11 @@ def hand_kit(hand: torch.nn.Module) -> HandKit:
 
     lower, upper = synergy_limits(hand.limit_lower, hand.limit_upper)
     fingers = rest_j[DIGIT_JOINTS["middle"][0]] - rest_j[0]
+    palmar = palmar_vertex_mask(rest_v, skin.vertex_normals, hand.layer.lbs_weights.detach().cpu().numpy(),
+                                rest_j[:16], hand.frames.cpu().numpy(), tips)
     return HandKit(
         hand=hand, subset=subset, groups=names, cand_rows=cand_rows, cand_group=cand_group,
         palm_pairs=torch.as_tensor(pairs), palm_fraction=torch.as_tensor(frac, dtype=torch.float32),
         palm_radius=torch.as_tensor(radius, dtype=torch.float32), q_lower=lower, q_upper=upper,
-        local_palm=palm_normal(rest_j[:16]), local_fingers=fingers / np.linalg.norm(fingers),
+        local_palm=palm_normal(rest_j[:16]), local_fingers=fingers / np.linalg.norm(fingers), palmar=palmar,
     )

@@ -18,7 +18,8 @@ import torch
 
 from t2g_core.data.grasps.filters import STAGES, FilterLimits, finger_mask, judge
 from t2g_core.data.grasps.init import PartSamples, batch_spec, initial_states
-from t2g_core.data.grasps.optimise import HandState, OptimConfig, mano_parameters, optimise
+from t2g_core.data.grasps.mass import object_mass_kg
+from t2g_core.data.grasps.optimise import HandState, SearchConfig, mano_parameters, optimise
 from t2g_core.data.grasps.part_shape import part_shape, suitable_types
 from t2g_core.data.grasps.scene import HandKit, object_scene
 from t2g_core.data.grasps.types import GRASP_TYPES, GraspType
@@ -39,8 +40,9 @@ class ObjectGrasps:
 
     vec: (G, 66) float32 grasp vectors; part: (G,) label by the contact
     labeller; intended: (G,) part aimed at; types: (G,) type names; joints:
-    (G, 21, 3) m; pd_cm, sd_cm: (G,) quality; counts: per part index, the
-    number of candidates and survivors of each filter stage.
+    (G, 21, 3) m; pd_cm, sd_cm, palmar: (G,) quality (palmar: share of the contact on the
+    palmar side); counts: per part index, the number of candidates and survivors of each
+    filter stage; mass_kg: the object's mass in the filter's simulation.
     """
 
     vec: np.ndarray
@@ -50,7 +52,9 @@ class ObjectGrasps:
     joints: np.ndarray
     pd_cm: np.ndarray
     sd_cm: np.ndarray
+    palmar: np.ndarray
     counts: dict[int, dict[str, int]] = field(default_factory=dict)
+    mass_kg: float = float("nan")
 
 
 def part_samples(mesh: PartMesh, rng: np.random.Generator
@@ -84,7 +88,7 @@ def synthesise_object(
     grasps_per_part: int,
     candidates_per_part: int,
     max_rounds: int,
-    config: OptimConfig = OptimConfig(),
+    config: SearchConfig = SearchConfig(),
     limits: FilterLimits = FilterLimits(),
     cache: ObjectCache | None = None,
 ) -> ObjectGrasps:
@@ -95,7 +99,7 @@ def synthesise_object(
     """
     counts = {p: {"candidates": 0, **{s: 0 for s in STAGES}, "simulated": 0} for p in range(len(mesh.part_names))}
     if grasps_per_part == 0:  # an objects-only build (part segmentation data)
-        return _collect([], counts)
+        return _collect([], counts, float("nan"))
     own_cache = cache is None
     cache = ObjectCache() if own_cache else cache
     try:
@@ -103,6 +107,7 @@ def synthesise_object(
         pick = rng.choice(len(dense_pts), size=min(INSIDE_POINTS, len(dense_pts)), replace=False)
         scene = object_scene(mesh, dense_pts, dense_lab, len(samples), dense_pts[pick])
         tm = mesh.to_trimesh()
+        mass_kg = object_mass_kg(mesh)
         pools: dict[int, list[dict]] = {p: [] for p in range(len(samples))}
         sim_budget = int(np.ceil(SIM_BUDGET * grasps_per_part))
         for round_ in range(max_rounds):
@@ -129,7 +134,8 @@ def synthesise_object(
             verdict = judge(
                 verts, kit.hand.faces_np, {k: v.numpy() for k, v in kit.hand.tip_vertex_ids.items()}, mesh,
                 parts, np.stack([finger_mask(t.fingers) for t in types]), np.array([t.min_fingers for t in types]),
-                np.array([t.opposition for t in types]), obj_points, obj_normals, obj_labels, cache=cache,
+                np.array([t.opposition for t in types]), obj_points, obj_normals, obj_labels,
+                palmar_mask=kit.palmar, mass_kg=mass_kg, cache=cache,
                 limits=limits, quota={p: grasps_per_part - len(pools[p]) for p in short},
                 budget={p: sim_budget - counts[p]["simulated"] for p in short},
                 priority=terms["total"].numpy(),
@@ -149,15 +155,16 @@ def synthesise_object(
                 pools[int(parts[i])].append({
                     "vec": vec, "part": int(verdict.label[i]), "intended": int(parts[i]), "type": types[i].name,
                     "joints": out.joints[i].numpy(), "pd": float(verdict.pd_cm[i]), "sd": float(verdict.sd_cm[i]),
+                    "palmar": float(verdict.palmar[i]),
                 })
         kept = [g for p in pools for g in pools[p]]
     finally:
         if own_cache:
             cache.close()
-    return _collect(kept, counts)
+    return _collect(kept, counts, mass_kg)
 
 
-def _collect(kept: list[dict], counts: dict) -> ObjectGrasps:
+def _collect(kept: list[dict], counts: dict, mass_kg: float) -> ObjectGrasps:
     n = len(kept)
     return ObjectGrasps(
         vec=np.stack([g["vec"] for g in kept]) if n else np.zeros((0, GRASP_DIM), np.float32),
@@ -167,5 +174,7 @@ def _collect(kept: list[dict], counts: dict) -> ObjectGrasps:
         joints=np.stack([g["joints"] for g in kept]).astype(np.float32) if n else np.zeros((0, 21, 3), np.float32),
         pd_cm=np.array([g["pd"] for g in kept]),
         sd_cm=np.array([g["sd"] for g in kept]),
+        palmar=np.array([g["palmar"] for g in kept]),
         counts=counts,
+        mass_kg=mass_kg,
     )
