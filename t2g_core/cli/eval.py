@@ -24,8 +24,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="test objects (overrides the preset); with --segmentation: objects per category")
     p.add_argument("--unseen-objects", type=int, default=None, help="unseen objects (overrides the preset)")
     p.add_argument("--grasps", type=int, default=None, help="grasps per object (overrides the preset)")
-    p.add_argument("--opt-iterations", type=int, default=None, help="optimisation iterations (default 200)")
-    p.add_argument("--diffusion-steps", type=int, default=None, help="reverse diffusion steps (default T = 100)")
+    p.add_argument("--opt-iterations", type=int, default=None, help="optimisation iterations (default: the settings')")
+    p.add_argument("--diffusion-steps", type=int, default=None, help="reverse diffusion steps (default: the settings')")
+    p.add_argument("--settings", default="fast",
+                   help="pipeline settings presets of the model rows, comma-separated (fast, paper; default fast); "
+                   "with several, each model row is computed per preset and named ROW@preset")
     p.add_argument("--hand", choices=("openhand", "mano"), default="openhand", help="hand model of the pipeline")
     p.add_argument("--mano-path", default=None, help="your MANO_RIGHT.pkl (for --hand mano)")
     p.add_argument("--json", default=None, help="write the result JSON here ('-' = stdout)")
@@ -38,7 +41,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "part with template prompts, held-out phrasings, partial and rotated clouds (uses --data, "
         "--checkpoints, --objects, --seed, --json, --markdown, --no-progress)")
     seg.add_argument("--segmentation", action="store_true", help="TextSegNet part IoU instead of the tables")
-    seg.add_argument("--split", choices=("test", "unseen"), default="test", help="split evaluated (default test)")
+    p.add_argument("--split", choices=("test", "val", "unseen"), default="test",
+                   help="objects evaluated: test (default) or val (to choose settings on) for the tables' test "
+                   "rows; with --segmentation test, val or unseen")
     p.set_defaults(func=run)
 
 
@@ -47,12 +52,14 @@ def run(args: argparse.Namespace) -> int:
         return run_segmentation(args)
     from t2g_core.eval import get_preset, markdown, parse_rows, run_eval
     from t2g_core.eval.picture import render_pictures
+    from t2g_core.pipeline.presets import parse_presets
 
     preset = get_preset(args.preset).with_overrides(
         max_objects=args.objects, max_unseen_objects=args.unseen_objects, grasps_per_object=args.grasps,
         opt_iterations=args.opt_iterations, diffusion_steps=args.diffusion_steps)
     result = run_eval(args.data, preset=preset, rows=parse_rows(args.rows), checkpoints=args.checkpoints,
-                      seed=args.seed, hand=args.hand, mano_path=args.mano_path, progress=not args.no_progress)
+                      seed=args.seed, hand=args.hand, mano_path=args.mano_path, progress=not args.no_progress,
+                      split=args.split, settings=parse_presets(args.settings))
     payload = result.to_json()
     if args.picture:
         payload["meta"]["pictures"] = [str(p) for p in render_pictures(result, args.picture)]

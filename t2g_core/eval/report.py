@@ -27,9 +27,10 @@ def table(rows: dict[str, dict], names: tuple[str, ...]) -> str:
     """One markdown table of the ``names`` present in ``rows`` (a row dict per ``metrics.ROW_KEYS``)."""
     lines = ["| row | " + " | ".join(h for h, _ in COLUMNS) + " |",
              "|---|" + "---:|" * len(COLUMNS)]
-    for name in names:
-        if name in rows:
-            lines.append(f"| {name} | " + " | ".join(fmt(rows[name]) for _, fmt in COLUMNS) + " |")
+    for base in names:  # a row, then its per-settings variants (ROW@preset)
+        for name in [base] + [r for r in rows if r.startswith(base + "@")]:
+            if name in rows:
+                lines.append(f"| {name} | " + " | ".join(fmt(rows[name]) for _, fmt in COLUMNS) + " |")
     return "\n".join(lines)
 
 
@@ -43,7 +44,7 @@ def markdown(result_json: dict) -> str:
                 + ", ".join(f"{s} {len(v)}" for s, v in meta.get("objects", {}).items())
                 + f"; seed {meta.get('seed')}; {meta.get('wall_s')} s.", ""]
     for title, names in TABLES:
-        if any(n in rows for n in names):
+        if any(r == n or r.startswith(n + "@") for n in names for r in rows):
             out += [f"## {title}", "", table(rows, names), ""]
     notes = dict(meta.get("notes", {}))
     for name, info in meta.get("rows", {}).items():

@@ -6,6 +6,10 @@ the parts, so each part gets its share of the grasps), grasps mapped back to
 the canonical frame, then every metric against the full labelled mesh (one
 ``ObjectCache`` for the whole run, so each mesh is processed once). Rows with
 the same recipe (``Opt_finger_part`` is ``Ours_template``) are computed once.
+``split`` picks the objects of the rows that read the test split ("val" to
+tune settings on, "test" to report); ``settings`` runs every model row once
+per pipeline settings preset (``pipeline.presets``): with one preset the rows
+keep their names, with several each is named ``ROW@preset``.
 """
 from __future__ import annotations
 
@@ -29,6 +33,11 @@ from t2g_core.eval.presets import EvalPreset, get_preset
 from t2g_core.eval.rows import ROW_SPECS, ROWS, RowSpec
 from t2g_core.hand import load_hand
 from t2g_core.pipeline.checkpoints import checkpoint_dir, checkpoint_path
+from t2g_core.pipeline.presets import SettingsPreset
+from t2g_core.pipeline.presets import get_preset as get_settings
+
+# Splits whose objects the test-split rows may read: "val" to choose settings on, "test" to report.
+EVAL_SPLITS = ("test", "val")
 
 # Rows shown in the picture, one column each.
 PICTURE_ROWS = ("Test_GT", "Base_diffusion", "Ours_template")
@@ -95,6 +104,8 @@ def run_eval(
     hand: str = "openhand",
     mano_path: str | None = None,
     progress: bool = True,
+    split: str = "test",
+    settings: tuple[str | SettingsPreset, ...] = ("fast",),
 ) -> EvalResult:
     """Compute the evaluation table.
 
@@ -102,8 +113,15 @@ def run_eval(
     ``data_cache/default``). preset: "quick", "full" or an ``EvalPreset``.
     rows: row names (``ROWS``; default: the preset's). checkpoints: folder of
     the trained models (default: ``$T2G_CHECKPOINT_DIR`` or the shipped ones).
-    Metrics are in cm / cm^3 / percent (see ``t2g_core.metrics``).
+    Metrics are in cm / cm^3 / percent (see ``t2g_core.metrics``). split: "test" or "val", the
+    objects of the test-split rows. settings: pipeline presets ("fast", "paper") of the model rows.
     """
+    if split not in EVAL_SPLITS:
+        raise InputError(f"split must be one of {', '.join(EVAL_SPLITS)}, got {split!r}")
+    presets = {p.name: p for p in map(get_settings, settings)}
+    settings = tuple(presets)
+    if not settings:
+        raise InputError("name at least one settings preset")
     start = time.perf_counter()
     data = resolve_data_dir(data_dir)
     cfg = get_preset(preset) if isinstance(preset, str) else preset
@@ -112,25 +130,30 @@ def run_eval(
     if unknown or not wanted:
         raise InputError(f"unknown rows {unknown}; choose among {', '.join(ROWS)}")
     limits = {"test": cfg.max_objects, "unseen": cfg.max_unseen_objects}
-    splits = {s: load_objects(data, s, limits[s]) for s in sorted({ROW_SPECS[r].split for r in wanted})}
+    splits = {s: load_objects(data, split if s == "test" else s, limits[s])
+              for s in sorted({ROW_SPECS[r].split for r in wanted})}
     needs_models = any(ROW_SPECS[r].source == "model" for r in wanted)
     folder = checkpoint_dir(checkpoints) if needs_models else None
     pipes = _Pipelines(folder, hand, mano_path) if needs_models else None
 
-    first_of: dict[RowSpec, str] = {}
-    for name in wanted:
-        first_of.setdefault(ROW_SPECS[name], name)
+    # (row name, its spec, the settings preset of a model row: None for the ground truth)
+    jobs = [(n, ROW_SPECS[n], None) if ROW_SPECS[n].source == "gt" else
+            (n if len(settings) == 1 else f"{n}@{s}", ROW_SPECS[n], s)
+            for n in wanted for s in (settings if ROW_SPECS[n].source == "model" else (None,))]
+    first_of: dict[tuple[RowSpec, str | None], str] = {}
+    for name, spec, preset_name in jobs:
+        first_of.setdefault((spec, preset_name), name)
+    pictured = {f"{n}@{settings[0]}": n for n in wanted} if len(settings) > 1 else {}  # the picture's rows
     result_rows: dict[str, dict] = {}
     notes: dict[str, str] = {}
     meta_rows: dict[str, dict] = {}
     examples: dict[str, dict[str, Example]] = {}
     picture_ids = {o.obj_id for o in splits.get("test", [])[: cfg.picture_objects]}
-    units = sum(len(splits[s.split]) for s in first_of)
+    units = sum(len(splits[spec.split]) for spec, _ in first_of)
     bar = tqdm(total=units, desc="t2g eval", unit="object", disable=not progress)
     with metrics.ObjectCache() as cache:
-        for name in wanted:
-            spec = ROW_SPECS[name]
-            first = first_of[spec]
+        for name, spec, preset_name in jobs:
+            first = first_of[(spec, preset_name)]
             if first != name:  # same recipe as an earlier row: same numbers
                 result_rows[name], meta_rows[name] = dict(result_rows[first]), {"same_as": first}
                 examples[name] = examples.get(first, {})
@@ -148,12 +171,17 @@ def run_eval(
                                    f"diffusion --set condition.fusion.kind=add` and save it as diffusion_add.pt")
                     bar.update(len(objects))
                     continue
-                per, info, shown = _model_row(pipe, spec, objects, cfg, seed, picture_ids, cache, bar)
+                per, info, shown = _model_row(pipe, spec, presets[preset_name], objects, cfg, seed, picture_ids,
+                                              cache, bar)
             if not objects:
                 notes[name] = f"the {spec.split} split of {data} has no objects"
             result_rows[name] = row_of(per)
             examples[name] = shown
+            if name in pictured:
+                examples[pictured[name]] = shown
             meta_rows[name] = dict(info, wall_s=round(time.perf_counter() - row_start, 2))
+            if preset_name is not None:
+                meta_rows[name]["settings"] = preset_name
     bar.close()
     manifest = read_manifest(data)
     trained_on = {g: m["dataset_hash"] for g, m in (pipes.provenance() if pipes else {}).items()
@@ -165,6 +193,8 @@ def run_eval(
         "data": {"dir": str(data), "hash": manifest.get("hash"), "preset": manifest.get("preset")},
         "checkpoints": None if folder is None else {"dir": str(folder), "models": pipes.provenance()},
         "preset_config": cfg.to_json(),
+        "split": split,
+        "settings": {s: presets[s].to_json() for s in settings},
         "seed": int(seed),
         "hand": hand,
         "objects": {s: [o.obj_id for o in objs] for s, objs in splits.items()},
@@ -210,8 +240,10 @@ def _gt_row(objects, cfg: EvalPreset, picture_ids, cache, bar, mano_path) -> tup
     return (PerGrasp.concat(per) if per else None), {}, shown
 
 
-def _model_row(pipe, spec: RowSpec, objects, cfg: EvalPreset, seed: int, picture_ids, cache, bar):
-    """Grasps from the pipeline for every object of the row; failed requests are listed, not fatal."""
+def _model_row(pipe, spec: RowSpec, settings: SettingsPreset, objects, cfg: EvalPreset, seed: int, picture_ids,
+               cache, bar):
+    """Grasps from the pipeline (settings preset ``settings``) for every object of the row; failed requests
+    are listed, not fatal."""
     per, shown, failed, asked, wanted = [], {}, [], 0, 0
     stages: dict[str, float] = defaultdict(float)
     for position, obj in enumerate(objects):
@@ -226,7 +258,7 @@ def _model_row(pipe, spec: RowSpec, objects, cfg: EvalPreset, seed: int, picture
                 res = pipe.synthesize(view.points, prompt, int(count),
                                       requests.request_seed(obj, part, seed, spec.split), opt_mode=spec.opt_mode,
                                       opt_iterations=cfg.opt_iterations, diffusion_steps=cfg.diffusion_steps,
-                                      canonical_prompt=spec.canonical_prompts)
+                                      canonical_prompt=spec.canonical_prompts, preset=settings)
             except InputError as exc:  # e.g. the segmenter finds no such part on this cloud
                 failed.append({"object": obj.obj_id, "prompt": prompt, "grasps": int(count), "error": str(exc)})
                 continue
