@@ -1,4 +1,4 @@
-"""``t2g data build|show``: build the ground-truth dataset; picture its grasps."""
+"""``t2g data build|show|stats``: build the ground-truth dataset; picture its grasps; its statistics."""
 from __future__ import annotations
 
 import argparse
@@ -32,6 +32,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     show.add_argument("--mano-path", default=None, help="your MANO_RIGHT.pkl (datasets built with MANO)")
     show.set_defaults(func=_show)
 
+    stats = sub.add_parser("stats", help="objects, grasps, per-part counts and quality medians of a built dataset")
+    stats.add_argument("data", help="dataset folder")
+    stats.add_argument("--quota", type=int, default=None,
+                       help="grasps wanted per (object, part) (default: the build's grasps_per_part)")
+    stats.add_argument("--json", default=None, help="write the statistics as JSON here ('-' = stdout, no table)")
+    stats.set_defaults(func=_stats)
+
 
 def _build(args: argparse.Namespace) -> int:
     from t2g_core.data.build import build_dataset
@@ -52,4 +59,14 @@ def _show(args: argparse.Namespace) -> int:
 
     path = render_dataset(args.data, args.out, split=args.split, per_part=args.per_part, mano_path=args.mano_path)
     print(f"wrote {path}")
+    return 0
+
+
+def _stats(args: argparse.Namespace) -> int:
+    from t2g_core.data.stats import dataset_stats, format_stats
+
+    stats = dataset_stats(args.data, args.quota)
+    if args.json != "-":
+        print(format_stats(stats))
+    write_json(stats, args.json)
     return 0

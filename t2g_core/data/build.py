@@ -97,7 +97,7 @@ def centred_object(job: ObjectJob, rng: np.random.Generator) -> tuple[PartMesh, 
     mesh = generate_object(job.category, job.instance_seed)
     surf = sample_surface(mesh, NUM_SURFACE_POINTS, seed=int(rng.integers(2**31)))
     centre = surf.points.mean(axis=0)
-    mesh = PartMesh(mesh.vertices - centre, mesh.faces, mesh.face_labels, mesh.part_names, mesh.category)
+    mesh = PartMesh(mesh.vertices - centre, mesh.faces, mesh.face_labels, mesh.part_names, mesh.category, mesh.family)
     return mesh, surf.points - centre, surf.normals, surf.labels
 
 
@@ -113,7 +113,8 @@ def build_object(kit: HandKit, job: ObjectJob, preset: BuildPreset, seed: int, k
     )
     counts = np.array([[grasps.counts[p][f] for f in COUNT_FIELDS] for p in range(len(mesh.part_names))])
     return Shard(
-        obj_id=job.obj_id, category=job.category, split=job.split, part_names=tuple(mesh.part_names),
+        obj_id=job.obj_id, category=job.category, split=job.split, family=mesh.family or "",
+        part_names=tuple(mesh.part_names),
         points=points.astype(np.float32), normals=normals.astype(np.float32), labels=labels.astype(np.int8),
         vertices=np.asarray(mesh.vertices, np.float64), faces=np.asarray(mesh.faces, np.int64),
         face_labels=np.asarray(mesh.face_labels, np.int64), vec=grasps.vec, part=grasps.part,

@@ -50,6 +50,13 @@ PRESETS: dict[str, BuildPreset] = {
         "objects", tuple(c.key for c in seen_categories()), tuple(c.key for c in unseen_categories()),
         {"train": 100, "val": 5, "test": 10, "unseen": 10}, grasps_per_part=0,
     ),
+    # The build the shipped grasp checkpoints were trained on (MODEL_CARD.md), with today's
+    # generators and filters: same sizes and budgets, not the same grasps.
+    "small": BuildPreset(
+        "small", tuple(c.key for c in seen_categories()), tuple(c.key for c in unseen_categories()),
+        {"train": 4, "val": 1, "test": 2, "unseen": 2},
+        grasps_per_part=8, candidates_per_part=16, max_rounds=2, iterations=100,
+    ),
     "default": BuildPreset(
         "default", tuple(c.key for c in seen_categories()), tuple(c.key for c in unseen_categories()),
         {"train": 50, "val": 3, "test": 3, "unseen": 6},

@@ -30,7 +30,8 @@ def build_key(config: dict) -> str:
 class Shard:
     """One object's share of the dataset.
 
-    obj_id, category, split: identity. part_names: the object's parts.
+    obj_id, category, split: identity; family: its design within the category ('' unknown).
+    part_names: the object's parts.
     points/normals (P, 3) float32, labels (P,) int8: surface samples (object frame, m).
     vertices (V, 3) float64, faces (F, 3) int64, face_labels (F,) int64: the centred mesh.
     vec (G, 66) float32, part/intended (G,) int8, types (G,) str, joints (G, 21, 3) float32,
@@ -42,6 +43,7 @@ class Shard:
     obj_id: str
     category: str
     split: str
+    family: str
     part_names: tuple[str, ...]
     points: np.ndarray
     normals: np.ndarray
@@ -64,7 +66,7 @@ class Shard:
     key: str
 
 
-_SCALARS = ("obj_id", "category", "split", "key")
+_SCALARS = ("obj_id", "category", "split", "family", "key")
 _FLOATS = ("mass_kg", "seconds", "cpu_seconds")
 
 

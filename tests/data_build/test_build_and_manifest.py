@@ -1,6 +1,7 @@
 """Builds are deterministic, resumable and described by their manifest; the CLI wraps them."""
 from __future__ import annotations
 
+import json
 import shutil
 
 import numpy as np
@@ -97,3 +98,25 @@ def test_show_writes_a_picture(built, tmp_path, capsys):
     assert np.asarray(img.convert("L")).std() > 5  # not blank
     assert main(["data", "show", str(tmp_path / "none"), "--out", str(png)]) == 2
     assert "build the dataset first" in capsys.readouterr().err
+
+
+def test_stats_count_what_was_built(built, tmp_path, capsys):
+    out, manifest = built
+    assert main(["data", "stats", str(out), "--json", "-"]) == 0
+    stats = json.loads(capsys.readouterr().out)
+    kept = sum(c["grasps"] for c in manifest["counts"].values())
+    assert stats["objects"] == 2 and stats["objects_per_split"] == {"train": 1, "val": 1}
+    assert stats["grasps"] == kept and stats["quota"] == 2
+    mug = stats["categories"]["mug"]
+    assert sum(p["grasps"] for p in mug["parts"].values()) == mug["grasps"] == kept
+    assert sum(mug["families"].values()) == 2 and "unknown" not in mug["families"]
+    for part in mug["parts"].values():
+        assert (part["instances_short"] > 0) == (part["min_per_object"] < 2)
+        if part["grasps"]:
+            assert 0 <= part["pd_cm_median"] <= 0.5 and part["palmar_share_median"] >= 0.9
+    assert stats["core_seconds_per_grasp"] == pytest.approx(stats["build_core_seconds"] / kept)
+    assert main(["data", "stats", str(out)]) == 0
+    table = capsys.readouterr().out
+    assert "mug" in table and "handle" in table and f"{kept} grasps" in table
+    assert main(["data", "stats", str(tmp_path)]) == 2
+    assert "no shards" in capsys.readouterr().err
