@@ -4,7 +4,6 @@ from __future__ import annotations
 import os
 
 import pytest
-import torch
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
@@ -24,7 +23,6 @@ def small_preset() -> BuildPreset:
 @pytest.fixture(scope="session")
 def built(tmp_path_factory) -> tuple:
     """(dataset folder, manifest) of the SMALL preset."""
-    torch.set_num_threads(1)
     out = tmp_path_factory.mktemp("small_dataset")
     manifest = build_dataset(SMALL, out, workers=0, seed=3, progress=False)
     return out, manifest

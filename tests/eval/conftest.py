@@ -4,7 +4,6 @@ from __future__ import annotations
 import os
 
 import pytest
-import torch
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
@@ -17,7 +16,6 @@ EVAL_SMALL = BuildPreset("eval_small", ("mug",), ("spatula",), {"test": 1, "unse
 
 
 def _build(tmp_path_factory, preset: BuildPreset):
-    torch.set_num_threads(1)
     out = tmp_path_factory.mktemp(preset.name)
     build_dataset(preset, out, workers=0, seed=5, progress=False)
     return out
