@@ -23,7 +23,10 @@ def add_input_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--checkpoints", help="model folder (default: the shipped models)")
     p.add_argument("--hand", default="openhand", choices=("openhand", "mano"))
     p.add_argument("--mano-path", help="your MANO_RIGHT.pkl (with --hand mano)")
-    p.add_argument("--device", default="cpu")
+    p.add_argument("--device", default="cpu", help="cpu, cuda or cuda:N (default cpu)")
+    p.add_argument("--preset", choices=("fast", "paper"), default="fast",
+                   help="sampler and optimiser settings: fast (default; few DDIM steps, optimisation that stops "
+                   "when converged) or paper (DDPM over T = 100 steps, 200 iterations)")
 
 
 def load_input(args) -> np.ndarray:
@@ -39,7 +42,8 @@ def load_input(args) -> np.ndarray:
 def load_pipeline(args):
     from t2g_core.pipeline import Text2Grasp
 
-    return Text2Grasp.from_pretrained(args.checkpoints, hand=args.hand, mano_path=args.mano_path, device=args.device)
+    return Text2Grasp.from_pretrained(args.checkpoints, hand=args.hand, mano_path=args.mano_path, device=args.device,
+                                      preset=args.preset)
 
 
 def register(sub) -> None:

@@ -38,3 +38,24 @@ def test_segment_from_mesh(tmp_path):
     d = json.loads((tmp_path / "s.json").read_text())
     assert d["num_points"] == 4096 and (tmp_path / "s" / "segment.png").exists()
     assert np.load(tmp_path / "s" / "mask.npy").shape == (4096,)
+
+
+def test_synthesize_takes_a_preset_and_refuses_absent_cuda(tmp_path, mug_cloud, capsys):
+    import pytest
+    import torch
+
+    from t2g_core.cli import build_parser
+    from t2g_core.cli.synthesize import load_pipeline
+    from t2g_core.pipeline import PipelineConfig
+
+    pts = tmp_path / "cloud.npy"
+    np.save(pts, mug_cloud)
+    base = ["synthesize", "--points", str(pts), "--prompt", "grasp the handle of the mug", "--out", str(tmp_path)]
+    assert load_pipeline(build_parser().parse_args(base)).config == PipelineConfig()  # fast
+    paper = load_pipeline(build_parser().parse_args(base + ["--preset", "paper"]))
+    assert paper.config == PipelineConfig().for_preset("paper")
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(base + ["--preset", "turbo"])
+    if not torch.cuda.is_available():
+        assert main(base + ["--device", "cuda"]) == 2
+        assert "CUDA is not available" in capsys.readouterr().err
