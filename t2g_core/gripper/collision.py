@@ -50,14 +50,16 @@ def collision_free(poses: np.ndarray, widths: np.ndarray, points: np.ndarray, fi
     poses = np.asarray(poses, dtype=np.float64)
     boxes = gripper_boxes(widths, config)
     rot, origin = poses[:, :3, :3], poses[:, :3, 3]
-    local = to_grasp_frame(poses, points)
-    inside = ((local[:, :, None] >= boxes[:, None, :, 0]) & (local[:, :, None] <= boxes[:, None, :, 1])).all(-1)
-    free = ~inside.any(axis=(1, 2))
+    local = to_grasp_frame(poses, points).astype(np.float32)  # mm-level: float32 halves the traffic
+    free = np.ones(len(poses), dtype=bool)
+    for b in range(boxes.shape[1]):  # three boxes, each tested over every grasp and point at once
+        lo, hi = boxes[:, None, b, 0].astype(np.float32), boxes[:, None, b, 1].astype(np.float32)
+        free &= ~((local >= lo) & (local <= hi)).all(-1).any(-1)
     if field is None or not free.any():
         return free
     samples = np.concatenate([_box_samples(boxes[:, 0], FINGER_SAMPLES), _box_samples(boxes[:, 1], FINGER_SAMPLES),
                               _box_samples(boxes[:, 2], PALM_SAMPLES)], axis=1)       # (G, S, 3) grasp frame
-    world = np.einsum("gsj,gkj->gsk", samples, rot) + origin[:, None]
+    world = np.matmul(samples, rot.transpose(0, 2, 1)) + origin[:, None]
     with torch.no_grad():
         sdf = field.query(torch.as_tensor(world[free], dtype=field.grid.dtype, device=field.grid.device),
                           channels=(SDF,))[..., 0]

@@ -23,7 +23,7 @@ class GripperConfig:
     force_n: the force each finger closes with in the simulation check; friction: of the finger pads.
     rotations_deg, tilts_deg, depths: the candidates tried when the hand's own frame does not fit
     (turned about the approach axis; approach tilted about the closing axis; degrees; moved
-    along the approach, m, negative: back towards the palm).
+    along the approach towards the object, m).
     """
 
     max_width: float = 0.08
@@ -39,14 +39,14 @@ class GripperConfig:
     force_n: float = 70.0
     friction: float = 1.0
     rotations_deg: tuple[float, ...] = (0.0, 30.0, -30.0, 60.0, -60.0, 90.0)
-    tilts_deg: tuple[float, ...] = (0.0, 25.0, -25.0)
-    depths: tuple[float, ...] = (0.0, -0.01, -0.02, 0.01, -0.03)
+    tilts_deg: tuple[float, ...] = (0.0, 25.0, -25.0, 50.0, -50.0)
+    depths: tuple[float, ...] = (0.0, 0.01, 0.02)
 
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
             values = value if isinstance(value, tuple) else (value,)
-            lowest = -180.0 if f.name.endswith("_deg") else (-1.0 if f.name == "depths" else 0.0)
+            lowest = -180.0 if f.name.endswith("_deg") else 0.0
             if not values or not all(isinstance(v, (int, float)) and lowest <= v < float("inf") for v in values):
                 raise InputError(f"gripper {f.name} must be finite and >= {lowest:g}, got {value!r}")
         if len(self.palm_size) != 3:

@@ -120,7 +120,7 @@ def candidate_frames(base: np.ndarray, config: GripperConfig = GripperConfig()) 
     """(G, K, 4, 4) candidate grasp frames from base frames (G, 4, 4): turned about their z by each
     of ``config.rotations_deg``, their approach tilted about the turned x by each of
     ``config.tilts_deg``, their origin moved along the approach by each of ``config.depths``
-    (negative: back towards the palm); K = the three counts multiplied, ordered by the sizes of
+    (towards the object); K = the three counts multiplied, ordered by the sizes of
     the two angles (15 degrees weigh as one step along ``depths``), the base frame first."""
     rot, tilt, depth = np.meshgrid(np.asarray(config.rotations_deg, dtype=np.float64),
                                    np.asarray(config.tilts_deg, dtype=np.float64),
@@ -242,7 +242,7 @@ def _try_candidates(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels
     m, c = cand.shape[:2]
     flat = cand.reshape(-1, 4, 4).copy()
     rel = np.repeat(pairs, c, axis=0) - flat[:, None, :3, 3]
-    ends = np.einsum("npj,nj->np", rel, flat[:, :3, 0])                          # (M*C, 2) along x
+    ends = (rel * flat[:, None, :3, 0]).sum(-1)                                  # (M*C, 2) along x
     lo, hi = jaw_span(flat, np.minimum(ends.min(1), 0.0), np.maximum(ends.max(1), 0.0), pts)
     flat[:, :3, 3] += 0.5 * (lo + hi)[:, None] * flat[:, :3, 0]
     width = hi - lo + config.width_margin

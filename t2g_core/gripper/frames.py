@@ -15,5 +15,6 @@ def frames(x: np.ndarray, y: np.ndarray, z: np.ndarray, origin: np.ndarray) -> n
 def to_grasp_frame(poses: np.ndarray, points: np.ndarray) -> np.ndarray:
     """(G, N, 3): cloud points (N, 3) m expressed in each grasp frame of poses (G, 4, 4)."""
     poses = np.asarray(poses, dtype=np.float64)
-    rel = np.asarray(points, dtype=np.float64)[None] - poses[:, None, :3, 3]
-    return np.einsum("gnk,gkj->gnj", rel, poses[:, :3, :3])
+    rot = poses[:, :3, :3]
+    shift = np.matmul(poses[:, None, :3, 3], rot)                       # (G, 1, 3)
+    return np.matmul(np.asarray(points, dtype=np.float64)[None], rot) - shift
