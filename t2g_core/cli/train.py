@@ -8,6 +8,9 @@ import argparse
 from pathlib import Path
 
 from t2g_core.cli.output import write_json
+from t2g_core.data.view_options import DEPTH_CAMERA, ViewOptions
+
+VIEW = ViewOptions()  # the view defaults live in ViewOptions; the flags show them
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -28,15 +31,30 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="start from this model.pt (its config and weights): fine-tune it, e.g. with other views")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=0, help="DataLoader worker processes")
-    p.add_argument("--rotate", action=argparse.BooleanOptionalAction, default=True,
+    p.add_argument("--rotate", action=argparse.BooleanOptionalAction, default=VIEW.rotate,
                    help="random SO(3) rotations of object and grasps (default on)")
     # Defaults: what the product meets, depth-camera views and free phrasing (the paper's personalised text).
-    p.add_argument("--partial-prob", type=float, default=0.25, help="share of single-view partial clouds")
-    p.add_argument("--text-style", default="mixed", choices=("template", "personalised", "mixed"),
+    p.add_argument("--partial-prob", type=float, default=VIEW.partial_prob, help="share of single-view partial clouds")
+    p.add_argument("--text-style", default=VIEW.text_style, choices=("template", "personalised", "mixed"),
                    help="template prompts, train paraphrases, or a mix (default; --personalised-ratio)")
-    p.add_argument("--personalised-ratio", type=float, default=0.5, help="share of personalised prompts for 'mixed'")
-    p.add_argument("--prompt-pool", type=int, default=128,
+    p.add_argument("--personalised-ratio", type=float, default=VIEW.personalised_ratio,
+                   help="share of personalised prompts for 'mixed'")
+    p.add_argument("--prompt-pool", type=int, default=VIEW.prompt_pool,
                    help="train phrasings per (category, part) for personalised prompts (0 = all)")
+    camera = ", ".join(f"{k}={v}" for k, v in DEPTH_CAMERA.items())
+    p.add_argument("--depth-camera", action="store_true",
+                   help=f"depth-camera artefacts on partial views ({camera}); the flags below override them")
+    p.add_argument("--rest-pose-prob", type=float, default=None,
+                   help=f"share of partial views lying in a stable pose on a table, seen from above "
+                   f"(default {VIEW.rest_pose_prob})")
+    p.add_argument("--density-jitter", type=float, default=None,
+                   help=f"0-1: how unevenly partial views sample the surface (default {VIEW.density_jitter})")
+    p.add_argument("--holes", type=int, default=None,
+                   help=f"up to this many 3-8 mm holes per partial view (default {VIEW.holes})")
+    p.add_argument("--patch-prob", type=float, default=None,
+                   help=f"chance of a 1.5-3.5 cm missing patch per partial view (default {VIEW.patch_prob})")
+    p.add_argument("--depth-noise", type=float, default=None,
+                   help=f"depth noise std in metres at 0.5 m, growing with range squared (default {VIEW.depth_noise})")
     p.add_argument("--grasps-per-cloud", type=int, default=4,
                    help="grasps of one object sharing one augmented cloud in a batch (diffusion, vae)")
     p.add_argument("--text-encoder", default="minilm", choices=("minilm", "clip"))
@@ -51,14 +69,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from t2g_core.data.dataset import ViewOptions
     from t2g_core.training.trainer import TrainOptions, train
 
+    artefacts = dict(DEPTH_CAMERA) if args.depth_camera else {}
+    artefacts.update({k: getattr(args, k) for k in DEPTH_CAMERA if getattr(args, k) is not None})
     opts = TrainOptions(
         kind=args.kind, data=args.data, out=args.out, epochs=args.epochs, batch_size=args.batch_size,
         lr=args.lr, device=args.device, resume=args.resume, init=args.init, seed=args.seed, workers=args.workers,
         view=ViewOptions(rotate=args.rotate, partial_prob=args.partial_prob, text_style=args.text_style,
-                         personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool),
+                         personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool, **artefacts),
         grasps_per_cloud=args.grasps_per_cloud, text_encoder=args.text_encoder,
         text_encoder_path=args.text_encoder_path, overrides=tuple(args.overrides),
         checkpoint_every=args.checkpoint_every, show_progress=not args.no_progress,

@@ -9,7 +9,12 @@ per-point mask of that part.
 Views (``ViewOptions``): an optional uniformly random SO(3) rotation of the
 object with its grasps rotated consistently (``views.rotate_grasps``), an
 optional single-view partial cloud (hidden point removal from a random
-viewpoint), resampled to ``num_points``. Every cloud is then centred at the
+viewpoint), resampled to ``num_points``. Partial views can also show the
+object lying in a stable resting pose on a table, seen from above with the
+points touching the table hidden (``rest_pose_prob``), and a depth camera's
+artefacts: uneven density, small holes, missing patches and depth noise
+along the viewing rays (``density_jitter``, ``holes``, ``patch_prob``,
+``depth_noise``). Every cloud is then centred at the
 centroid of its observed points and the grasps are expressed in that centred
 frame (``transl`` shifted by minus the centroid): at inference the offset is
 added back (``t2g_core.models.inference``).
@@ -20,9 +25,9 @@ any number of DataLoader workers or processes, and after a resume.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import torch
@@ -34,35 +39,7 @@ from t2g_core.models.canonical import canonical_rotation
 from t2g_core.domain.npz_io import load_npz
 from t2g_core.domain.schema import GRASP_DIM, SLICES, SPLIT_ARRAYS
 from t2g_core.errors import InputError
-
-MODEL_POINTS = 2048
-TEXT_STYLES = ("template", "personalised", "mixed")
-
-
-@dataclass
-class ViewOptions:
-    """How training views are drawn.
-
-    text_style: 'template', 'personalised' (train phrasings only) or 'mixed'
-    (personalised with probability ``personalised_ratio``). prompt_pool: how many
-    train phrasings per (category, part) personalised prompts draw from (a fixed
-    set, so the text encoder's cache holds them all; 0 = any of them).
-    """
-
-    num_points: int = MODEL_POINTS
-    rotate: bool = True
-    partial_prob: float = 0.0
-    text_style: str = "template"
-    personalised_ratio: float = 0.5
-    prompt_pool: int = 128
-
-    def __post_init__(self):
-        if self.text_style not in TEXT_STYLES:
-            raise InputError(f"unknown text style {self.text_style!r}; choose one of {', '.join(TEXT_STYLES)}")
-        if not 0.0 <= self.partial_prob <= 1.0 or not 0.0 <= self.personalised_ratio <= 1.0:
-            raise InputError("partial_prob and personalised_ratio must lie in [0, 1]")
-        if self.num_points < 1 or self.prompt_pool < 0:
-            raise InputError("num_points must be positive and prompt_pool >= 0")
+from t2g_core.data.view_options import HOLE_RADIUS, MIN_KEPT, PATCH_RADIUS, TABLE_CLEARANCE, ViewOptions
 
 
 def read_manifest(data_dir: str | Path) -> dict:
@@ -165,22 +142,71 @@ def _phrasings(category: str, part: str, n: int) -> tuple[str, ...]:
     return tuple(paraphrases(category, part, split="train", n=n, seed=0))
 
 
+class View(NamedTuple):
+    """One drawn view: indices (n,) into the stored points, the rotation (3, 3) to apply, the
+    centroid (3,) of the observed points after rotation (and noise), and offsets (n, 3) m
+    to add to the rotated points (depth noise; zeros when off)."""
+
+    idx: np.ndarray
+    rot: np.ndarray
+    centroid: np.ndarray
+    offsets: np.ndarray
+
+
+def draw_sensor_view(
+    points: np.ndarray, opts: ViewOptions, rng: np.random.Generator, normals: np.ndarray | None = None,
+    rest_poses: tuple[np.ndarray, np.ndarray] | None = None,
+) -> View:
+    """One view of an object's stored surface points (P, 3) m (normals (P, 3) shape its density).
+
+    The view's points are ``points[v.idx] @ v.rot.T + v.offsets``. rest_poses:
+    ``views.stable_rest_rotations(points)`` when already known (computed when
+    needed otherwise). With every artefact off this draws exactly what it drew
+    before they existed, for the same rng.
+    """
+    base = np.eye(3)  # object -> scene frame (the table's when resting)
+    offsets = None
+    if rng.random() < opts.partial_prob:
+        resting = bool(opts.rest_pose_prob) and rng.random() < opts.rest_pose_prob
+        if resting:
+            base = views.random_rest_rotation(*(rest_poses or views.stable_rest_rotations(points)), rng)
+        scene = points @ base.T
+        viewpoint = views.random_viewpoint(scene, rng, elevation=(15.0, 75.0) if resting else None)
+        visible = views.hidden_point_removal(scene, viewpoint)
+        keep = np.ones(len(visible), dtype=bool)
+        if resting:
+            keep &= ~views.table_contact(scene[visible], TABLE_CLEARANCE)
+        if opts.density_jitter:
+            nrm = None if normals is None else normals[visible] @ base.T
+            keep &= views.uneven_density_mask(scene[visible], viewpoint, rng, opts.density_jitter, nrm)
+        if opts.holes:
+            keep &= views.hole_mask(scene[visible], rng, int(rng.integers(0, opts.holes + 1)), HOLE_RADIUS)
+        if opts.patch_prob and rng.random() < opts.patch_prob:
+            keep &= views.hole_mask(scene[visible], rng, 1, PATCH_RADIUS)
+        if keep.sum() >= MIN_KEPT * len(visible):
+            visible = visible[keep]
+        if opts.depth_noise:
+            offsets = views.depth_noise(scene[visible], viewpoint, rng, opts.depth_noise)  # scene frame
+    else:
+        visible = np.arange(len(points))
+    pick = views.resample_indices(len(visible), opts.num_points, rng)
+    turn = views.random_rotation(rng) if opts.rotate else np.eye(3)
+    rot = turn @ base
+    if offsets is None:
+        offsets = np.zeros((len(visible), 3))
+    offsets = offsets @ turn.T
+    centroid = (points[visible] @ rot.T + offsets).mean(0)
+    return View(visible[pick], rot, centroid, offsets[pick])
+
+
 def draw_view(
     points: np.ndarray, opts: ViewOptions, rng: np.random.Generator
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """One view of an object's stored surface points (P, 3).
-
-    -> (indices (n,) into the points, rotation (3, 3) to apply, centroid (3,) of
-    the observed points after rotation).
-    """
-    if rng.random() < opts.partial_prob:
-        visible = views.hidden_point_removal(points, views.random_viewpoint(points, rng))
-    else:
-        visible = np.arange(len(points))
-    idx = visible[views.resample_indices(len(visible), opts.num_points, rng)]
-    rot = views.random_rotation(rng) if opts.rotate else np.eye(3)
-    centroid = points[visible].mean(0) @ rot.T
-    return idx, rot, centroid
+    """One view of an object's stored surface points (P, 3), without its depth noise
+    (``draw_sensor_view`` has it): -> (indices (n,) into the points, rotation (3, 3)
+    to apply, centroid (3,) of the observed points after rotation)."""
+    v = draw_sensor_view(points, opts, rng)
+    return v.idx, v.rot, v.centroid
 
 
 class _ViewDataset(Dataset):
@@ -188,6 +214,7 @@ class _ViewDataset(Dataset):
 
     def __init__(self, split: SplitData, opts: ViewOptions, seed: int):
         self.split, self.opts, self.seed, self.epoch = split, opts, int(seed), 0
+        self._rest_poses: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # per object, computed once
 
     def set_epoch(self, epoch: int) -> None:
         """Choose the randomness of ``epoch`` (call before iterating it)."""
@@ -198,11 +225,16 @@ class _ViewDataset(Dataset):
 
     def _view(self, obj: int, rng: np.random.Generator) -> tuple[dict, np.ndarray, np.ndarray, np.ndarray]:
         pts = self.split.a["obj_points"][obj].astype(np.float64)
-        idx, rot, c = draw_view(pts, self.opts, rng)
-        nrm = self.split.a["obj_normals"][obj][idx].astype(np.float64)
+        normals = self.split.a["obj_normals"][obj].astype(np.float64)
+        rest = None
+        if self.opts.rest_pose_prob:
+            if obj not in self._rest_poses:
+                self._rest_poses[obj] = views.stable_rest_rotations(pts)
+            rest = self._rest_poses[obj]
+        idx, rot, c, offsets = draw_sensor_view(pts, self.opts, rng, normals, rest)
         view = {
-            "points": torch.from_numpy((pts[idx] @ rot.T - c).astype(np.float32)),
-            "normals": torch.from_numpy((nrm @ rot.T).astype(np.float32)),
+            "points": torch.from_numpy((pts[idx] @ rot.T + offsets - c).astype(np.float32)),
+            "normals": torch.from_numpy((normals[idx] @ rot.T).astype(np.float32)),
         }
         return view, idx, rot, c
 

@@ -130,6 +130,19 @@ def test_every_scissors_loop_leaves_room_for_a_finger(family):
             assert largest_opening(pm, "handles", y) >= 0.02 - 1.5e-3, (family, seed, y)
 
 
+@pytest.mark.parametrize("category", ["bottle", "wine_glass"])
+def test_thin_round_parts_are_big_enough_to_hold(category):
+    # part -> (least height, least diameter) in metres: a fingertip pinch needs about 1 cm and 2 cm.
+    least = {"bottle": {"neck": (0.008, 0.02), "cap": (0.008, 0.024)},
+             "wine_glass": {"stem": (0.04, 0.007), "base": (0.003, 0.056)}}[category]
+    for family in object_spec(category).families:
+        for seed in SEEDS[:2]:
+            pm = generate_object(category, seed, family)
+            for part, (height, diameter) in least.items():
+                v = part_vertices(pm, part)
+                assert np.ptp(v[:, 2]) >= height and np.ptp(v[:, 0]) >= diameter, (family, seed, part)
+
+
 FAMILY_CASES = [(c, f) for c in list_categories() for f in object_spec(c).families]
 
 
@@ -194,3 +207,28 @@ def test_many_seeds_stay_valid(category):
         for axis, (a, b) in spec.extents.items():
             assert a - 1e-6 <= size[AXIS[axis]] <= b + 1e-6, (seed, axis)
         assert set(np.unique(pm.face_labels)) == set(range(len(pm.part_names))), seed
+
+
+@pytest.mark.parametrize("category", ["mug", "knife", "wine_glass", "bottle"])
+def test_random_resting_pose_is_stable_on_the_table(category):
+    from scipy.spatial import Delaunay
+
+    from t2g_core.data.objects.rest_pose import random_resting_pose
+
+    upright = generate_object(category, 4)
+    stored = upright.vertices.copy()
+    poses = set()
+    for seed in range(6):
+        posed, transform = random_resting_pose(upright, np.random.default_rng(seed))
+        np.testing.assert_array_equal(upright.vertices, stored)  # the canonical mesh stays upright
+        np.testing.assert_allclose(posed.vertices, stored @ transform[:3, :3].T + transform[:3, 3], atol=1e-12)
+        assert posed.vertices[:, 2].min() == pytest.approx(0.0, abs=1e-12)
+        assert (posed.family, posed.category) == (upright.family, upright.category)
+        np.testing.assert_array_equal(posed.face_labels, upright.face_labels)
+        tm = posed.to_trimesh()
+        com = tm.center_mass
+        assert np.abs(com[:2]).max() < 1e-9
+        support = posed.vertices[posed.vertices[:, 2] < 1e-6, :2]
+        assert len(support) >= 3 and Delaunay(support).find_simplex(com[:2]) >= 0  # over its support: stable
+        poses.add(tuple(np.round(transform[:3, 2], 2)))
+    assert len(poses) > 1

@@ -82,3 +82,77 @@ def test_resample_indices_covers_small_sets_and_subsamples_large_ones():
         views.resample_indices(0, 5, rng)
     v = views.random_viewpoint(np.zeros((4, 3)), rng, distance=(1.0, 1.0))
     assert abs(np.linalg.norm(v) - 1.0) < 1e-9
+
+
+def test_stable_rest_poses_match_trimesh():
+    trimesh = pytest.importorskip("trimesh")
+    from trimesh.poses import compute_stable_poses
+
+    from t2g_core.data.objects import generate_object
+
+    box = trimesh.creation.box((0.01, 0.02, 0.04))
+    mug = generate_object("mug", 1).to_trimesh()
+    for mesh in (box, mug):
+        rots, probs = views.stable_rest_rotations(mesh.vertices, mesh.center_mass)
+        _, expected = compute_stable_poses(mesh, threshold=0.01)
+        expected = expected / expected.sum()
+        n = min(len(probs), len(expected), 4)
+        np.testing.assert_allclose(probs[:n], expected[:n], atol=0.02)
+        assert probs.sum() == pytest.approx(1.0) and (np.diff(probs) <= 1e-12).all()
+        for rot in rots:  # a proper rotation that puts >= 3 hull points flat on the table
+            assert np.linalg.det(rot) == pytest.approx(1.0)
+            z = (mesh.vertices @ rot.T)[:, 2]
+            assert (z < z.min() + 1e-7).sum() >= 3
+    rots, probs = views.stable_rest_rotations(box.vertices)
+    assert len(probs) == 6 and probs[:2].sum() > 0.6  # a brick lies on its largest faces most often
+
+
+def test_random_rest_rotation_turns_about_the_table_normal():
+    rng = np.random.default_rng(5)
+    rots, probs = views.stable_rest_rotations(rng.normal(size=(500, 3)) * [0.01, 0.02, 0.05])
+    drawn = [views.random_rest_rotation(rots, probs, rng) for _ in range(40)]
+    down = np.array([0.0, 0.0, -1.0])
+    faces = rots.transpose(0, 2, 1) @ down
+    for r in drawn:
+        assert np.abs(faces @ (r.T @ down) - 1.0).min() < 1e-9  # one of the stable faces points down
+    yaws = {round(float(np.arctan2(r[1, 0], r[0, 0])), 3) for r in drawn}
+    assert len(yaws) == len(drawn)
+
+
+def test_viewpoint_elevation_band_and_table_contact():
+    rng = np.random.default_rng(6)
+    for _ in range(50):
+        v = views.random_viewpoint(np.zeros((3, 3)), rng, distance=(1.0, 1.0), elevation=(15.0, 75.0))
+        assert np.sin(np.radians(15.0)) - 1e-12 <= v[2] <= np.sin(np.radians(75.0)) + 1e-12
+    pts = np.array([[0.0, 0.0, 0.1], [0.0, 0.0, 0.1015], [0.0, 0.0, 0.103]])
+    assert views.table_contact(pts, 0.002).tolist() == [True, True, False]
+
+
+def test_depth_camera_artefacts():
+    rng = np.random.default_rng(7)
+    pts = rng.uniform(-0.05, 0.05, size=(4000, 3)) * [1.0, 1.0, 0.0]  # a 10 cm square in z = 0
+    normals = np.tile([0.0, 0.0, 1.0], (len(pts), 1))
+    above, grazing = np.array([0.0, 0.0, 0.5]), np.array([0.5, 0.0, 0.02])
+    assert views.uneven_density_mask(pts, above, rng, 0.0, normals).all()
+    head_on = views.uneven_density_mask(pts, above, rng, 1.0, normals).mean()
+    side_on = views.uneven_density_mask(pts, grazing, rng, 1.0, normals).mean()
+    assert side_on < 0.5 * head_on  # grazing surfaces come back sparser
+    # The thinning is patchy, not uniform: kept shares per 1 cm cell spread more than chance would.
+    keep = views.uneven_density_mask(pts, above, rng, 0.8)
+    cell = np.floor((pts[:, :2] + 0.05) / 0.01).astype(int)
+    cells = cell[:, 0] * 10 + cell[:, 1]
+    share = np.bincount(cells, keep) / np.bincount(cells)
+    n = np.bincount(cells).mean()
+    assert share.std() > 2 * np.sqrt(keep.mean() * (1 - keep.mean()) / n)
+    # Holes drop exactly the points within their radius of their centre.
+    assert views.hole_mask(pts, rng, 0, (0.01, 0.01)).all()
+    holed = views.hole_mask(pts, rng, 1, (0.01, 0.01))
+    gone = pts[~holed]
+    assert 0 < len(gone) and np.ptp(gone, axis=0).max() <= 0.02 + 1e-9
+    # Depth noise runs along the rays and grows with the square of the range.
+    near, far = np.array([[0.0, 0.0, 0.0]] * 2000), np.array([[0.0, 0.0, -0.5]] * 2000)
+    off_near = views.depth_noise(near, above, rng, 0.001)
+    off_far = views.depth_noise(far, above, rng, 0.001)
+    assert np.abs(off_near[:, :2]).max() < 1e-12
+    assert off_near[:, 2].std() == pytest.approx(0.001, rel=0.1)
+    assert off_far[:, 2].std() == pytest.approx(0.004, rel=0.1)  # twice the range, four times the noise

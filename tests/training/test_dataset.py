@@ -28,7 +28,8 @@ def test_split_reading_and_vocabulary(split, tiny_data):
 
 
 def test_grasp_items_group_one_object_and_cover_every_grasp(split):
-    ds = GraspDataset(split, ViewOptions(num_points=256, rotate=False), grasps_per_cloud=4, seed=0)
+    opts = ViewOptions(num_points=256, rotate=False, partial_prob=0.0, text_style="template")
+    ds = GraspDataset(split, opts, grasps_per_cloud=4, seed=0)
     seen = np.concatenate(ds.groups)
     assert len(ds) == 12 and sorted(seen) == list(range(split.num_grasps))
     for gids in ds.groups:
@@ -103,7 +104,7 @@ def test_root_joints_default_to_the_hand_model(split):
 
 
 def test_partseg_items_and_collates(split):
-    ds = PartSegDataset(split, ViewOptions(num_points=128, rotate=True), seed=0)
+    ds = PartSegDataset(split, ViewOptions(num_points=128, rotate=True, partial_prob=0.0, text_style="template"), seed=0)
     assert len(ds) == 8
     item = ds[1]
     obj, part = ds.items[1]
@@ -141,3 +142,80 @@ def test_personalised_prompts_come_from_a_bounded_pool(split):
         mixed.set_epoch(epoch)
         styles |= {mixed[i]["prompt"].startswith("Grasp the ") for i in range(len(mixed))}
     assert styles == {True, False}  # template and personalised prompts
+
+
+def test_view_defaults_are_t2g_trains(monkeypatch, tmp_path):
+    import argparse
+
+    import t2g_core.training.trainer as trainer
+    from t2g_core.cli import train as train_cli
+    from t2g_core.data.view_options import DEPTH_CAMERA
+
+    seen = []
+    monkeypatch.setattr(trainer, "train", lambda opts: seen.append(opts) or {"rank": 1})
+    ap = argparse.ArgumentParser()
+    train_cli.register(ap.add_subparsers())
+    base = ["train", "diffusion", "--data", str(tmp_path), "--out", str(tmp_path)]
+    for extra in ([], ["--depth-camera", "--holes", "2"]):
+        args = ap.parse_args(base + extra)
+        args.func(args)
+    assert seen[0].view == ViewOptions() and seen[0].view.partial_prob > 0 and seen[0].view.text_style == "mixed"
+    assert seen[1].view == ViewOptions(**{**DEPTH_CAMERA, "holes": 2})
+    with pytest.raises(InputError):
+        ViewOptions(density_jitter=1.5)
+
+
+def test_views_without_artefacts_are_unchanged_and_clean(split):
+    from t2g_core.data.dataset import draw_sensor_view
+
+    full = split.a["obj_points"][0].astype(np.float64)
+    opts = ViewOptions(num_points=256, partial_prob=1.0)
+    v = draw_sensor_view(full, opts, np.random.default_rng(7))
+    idx, rot, c = draw_view(full, opts, np.random.default_rng(7))
+    np.testing.assert_array_equal(v.idx, idx)
+    np.testing.assert_array_equal(v.rot, rot)
+    assert not v.offsets.any()
+
+
+def test_depth_camera_views_are_noisy_holed_and_keep_grasps_attached(split):
+    from t2g_core.data.dataset import draw_sensor_view
+    from t2g_core.data.view_options import DEPTH_CAMERA
+
+    clean = ViewOptions(num_points=512, rotate=True, partial_prob=1.0)
+    noisy = ViewOptions(num_points=512, rotate=True, partial_prob=1.0, **DEPTH_CAMERA)
+    full = split.a["obj_points"][0].astype(np.float64)
+    normals = split.a["obj_normals"][0].astype(np.float64)
+    kept_clean = [len(np.unique(draw_sensor_view(full, clean, np.random.default_rng(s)).idx)) for s in range(12)]
+    views_ = [draw_sensor_view(full, noisy, np.random.default_rng(s), normals) for s in range(12)]
+    kept_noisy = [len(np.unique(v.idx)) for v in views_]
+    assert np.mean(kept_noisy) < 0.85 * np.mean(kept_clean)  # density, holes, patches and the table thin the view
+    err = np.concatenate([np.linalg.norm(v.offsets, axis=1) for v in views_])
+    assert 2e-4 < np.median(err) < 0.01  # millimetre depth noise at tabletop range
+    # The item's points are the drawn view and its grasps follow the same rigid motion.
+    root = np.random.default_rng(0).normal(scale=0.02, size=(split.num_grasps, 3))
+    ds = GraspDataset(split, noisy, grasps_per_cloud=2, seed=5, root_joints=root)
+    item, gids = ds[2], ds.groups[2]
+    obj = split.a["g_obj"][gids[0]]
+    pts = split.a["obj_points"][obj].astype(np.float64)
+    v = draw_sensor_view(pts, noisy, ds._rng(2), split.a["obj_normals"][obj].astype(np.float64))
+    np.testing.assert_allclose(item["points"].numpy(), pts[v.idx] @ v.rot.T + v.offsets - v.centroid, atol=1e-5)
+    g0 = split.a["g_vec"][gids].astype(np.float64)
+    root_after = item["grasps"].numpy().astype(np.float64)[:, 58:61] + root[gids]
+    np.testing.assert_allclose(root_after, (g0[:, 58:61] + root[gids]) @ v.rot.T - v.centroid, atol=1e-5)
+    assert torch.equal(ds[2]["points"], item["points"])  # deterministic per (seed, epoch, index)
+
+
+def test_resting_views_lie_on_a_stable_face_above_the_table(split):
+    from t2g_core.data.dataset import TABLE_CLEARANCE, draw_sensor_view
+    from t2g_core.geometry import views
+
+    opts = ViewOptions(num_points=256, rotate=False, partial_prob=1.0, rest_pose_prob=1.0)
+    full = split.a["obj_points"][1].astype(np.float64)
+    rots, _ = views.stable_rest_rotations(full)
+    face_normals = rots.transpose(0, 2, 1) @ np.array([0.0, 0.0, -1.0])  # each pose's face, in the object frame
+    for seed in range(5):
+        v = draw_sensor_view(full, opts, np.random.default_rng(seed))
+        down = v.rot.T @ np.array([0.0, 0.0, -1.0])
+        assert np.abs(face_normals @ down - 1.0).min() < 1e-6  # lies on one of its stable faces
+        scene = full @ v.rot.T
+        assert (scene[v.idx, 2] >= scene[:, 2].min() + TABLE_CLEARANCE - 1e-9).all()  # the table hides its contact

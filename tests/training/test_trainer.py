@@ -14,7 +14,7 @@ def options(kind, data, out, overrides, **kw):
     kw.setdefault("epochs", 4)
     kw.setdefault("batch_size", 16)
     kw.setdefault("lr", 3e-3)
-    kw.setdefault("view", ViewOptions(rotate=kind != "segnet"))
+    kw.setdefault("view", ViewOptions(rotate=kind != "segnet", partial_prob=0.0, text_style="template"))
     return TrainOptions(kind=kind, data=data, out=out, overrides=overrides[kind], show_progress=False, **kw)
 
 
@@ -45,7 +45,7 @@ def test_training_lowers_the_loss_and_writes_a_loadable_model(kind, kw, tiny_dat
 
 
 def test_resume_continues_exactly_where_it_stopped(tiny_data, model_overrides, tmp_path):
-    view = ViewOptions(rotate=True, partial_prob=0.5)
+    view = ViewOptions(rotate=True, partial_prob=0.5, text_style="template")
     full = train(options("diffusion", tiny_data, tmp_path / "full", model_overrides, epochs=2, view=view))
     train(options("diffusion", tiny_data, tmp_path / "split", model_overrides, epochs=1, view=view))
     resumed = train(options("diffusion", tiny_data, tmp_path / "split", model_overrides, epochs=2, view=view, resume=True))
@@ -64,7 +64,7 @@ def test_init_starts_from_a_checkpoint_with_its_config_and_weights(tiny_data, mo
     # A vanishing lr: the fine-tuning run's weights stay those it started from.
     tuned = tmp_path / "tuned"
     opts = options("diffusion", tiny_data, tuned, {"diffusion": ()}, epochs=1, lr=1e-12,
-                   view=ViewOptions(rotate=True, partial_prob=0.5), init=first / "model.pt")
+                   view=ViewOptions(rotate=True, partial_prob=0.5, text_style="template"), init=first / "model.pt")
     train(opts)
     a, b = torch.load(first / "model.pt", weights_only=True), torch.load(tuned / "model.pt", weights_only=True)
     assert a["config"] == b["config"]  # the tiny config came from the checkpoint, not the defaults

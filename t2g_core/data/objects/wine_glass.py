@@ -5,7 +5,7 @@ bowl (overall height): ``tulip`` (red and white wine, 16-23 cm), ``balloon``
 (a wide round bowl, 17-24 cm), ``flute`` (a tall narrow bowl, 19-26 cm) and
 ``coupe`` (a wide shallow bowl, 12-17 cm). Each draws a straight, knopped or
 tapering stem, 4-12 cm long and 7-12 mm across, on a flat or domed foot
-5.6-9 cm across and 3-5 mm thick at its rim; bowl walls 2.5-3.5 mm.
+6-9 cm across and 3-5 mm thick at its rim; bowl walls 2.5-3.5 mm.
 """
 from __future__ import annotations
 
@@ -46,7 +46,7 @@ def bowl_profile(z0: float, height: float, rim: float, widest: float, at: float,
 def generate(rng: np.random.Generator, family: str) -> PartMesh:
     """One random wine glass of ``family`` (metres, frame above)."""
     rim, widest, at, bowl_h, total = (rng.uniform(*r) for r in BOWLS[family])
-    foot_r = float(np.clip(rng.uniform(0.75, 0.95) * max(widest, rim), 0.028, 0.045))
+    foot_r = float(np.clip(rng.uniform(0.75, 0.95) * max(widest, rim), 0.03, 0.045))
     foot_t = rng.uniform(0.003, 0.005)
     dome = rng.uniform(0.002, 0.012)
     stem_r = rng.uniform(0.0035, 0.006)
