@@ -19,6 +19,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     build.add_argument("--out", required=True, help="dataset folder (a rerun resumes it)")
     build.add_argument("--workers", type=int, default=2, help="worker processes (0 or 1: in this process)")
     build.add_argument("--seed", type=int, default=0, help="random seed of the whole build")
+    build.add_argument("--executor", choices=("local", "ray"), default="local",
+                       help="local worker processes, or Ray tasks (optional extra; same shards for a seed)")
+    build.add_argument("--address", default=None,
+                       help="Ray cluster to join with --executor ray ('auto', 'ray://HOST:10001'); "
+                            "default: a local Ray instance with --workers CPUs")
     build.add_argument("--hand", choices=("openhand", "mano"), default="openhand", help="hand model")
     build.add_argument("--mano-path", default=None, help="your MANO_RIGHT.pkl (for --hand mano)")
     build.add_argument("--json", default=None, help="also write the manifest here ('-' = stdout)")
@@ -45,7 +50,8 @@ def _build(args: argparse.Namespace) -> int:
     from t2g_core.data.presets import get_preset
 
     manifest = build_dataset(get_preset(args.preset), args.out, workers=args.workers, seed=args.seed,
-                             hand=args.hand, mano_path=args.mano_path)
+                             hand=args.hand, mano_path=args.mano_path, executor=args.executor,
+                             address=args.address)
     q = manifest["quality"]
     print(f"wrote {args.out}: {sum(c['grasps'] for c in manifest['counts'].values())} grasps, "
           f"median PD {q['pd_cm_median']} cm, median SD {q['sd_cm_median']} cm, "

@@ -143,10 +143,21 @@ def _run_job(job: ObjectJob, preset: BuildPreset, seed: int, out_dir: str, key: 
 
 
 def _run_all(todo: list[ObjectJob], preset: BuildPreset, seed: int, out_dir: Path, key: str, hand: str,
-             mano_path: str | None, workers: int, bar: tqdm) -> None:
+             mano_path: str | None, workers: int, bar: tqdm, executor: str = "local",
+             address: str | None = None) -> None:
     def done(result: tuple[str, int, float]) -> None:
         bar.update(1)
         bar.set_postfix(last=result[0], grasps=result[1], s=f"{result[2]:.0f}")
+
+    if executor == "ray":
+        from t2g_core.data.ray_executor import run_on_ray
+
+        def save(shard: Shard) -> None:
+            save_shard(out_dir, shard)
+            done((shard.obj_id, len(shard.vec), shard.seconds))
+
+        run_on_ray(todo, preset, seed, key, hand, mano_path, workers, address, save)
+        return
 
     if workers <= 1:
         threads = torch.get_num_threads()
@@ -237,15 +248,25 @@ def assemble(out_dir: Path, jobs: list[ObjectJob], hand: str) -> tuple[list[Shar
     return shards, sha256_files(files)
 
 
+EXECUTORS = ("local", "ray")
+
+
 def build_dataset(preset: BuildPreset, out_dir: str | Path, *, workers: int = 2, seed: int = 0,
-                  hand: str = "openhand", mano_path: str | None = None, progress: bool = True) -> dict:
+                  hand: str = "openhand", mano_path: str | None = None, progress: bool = True,
+                  executor: str = "local", address: str | None = None) -> dict:
     """Build (or finish) the dataset of ``preset`` in ``out_dir``; returns the manifest.
 
     Resumable: objects whose shard exists under the same build key are not
-    built again. Deterministic for a given (preset, seed, hand).
+    built again. Deterministic for a given (preset, seed, hand), whatever the
+    executor: ``local`` processes (``workers``), or Ray tasks
+    (``t2g_core.data.ray_executor``; ``address`` joins a running cluster).
     """
     if workers < 0:
         raise InputError(f"--workers must be >= 0, got {workers}")
+    if executor not in EXECUTORS:
+        raise InputError(f"unknown executor {executor!r}; choose one of {', '.join(EXECUTORS)}")
+    if address and executor != "ray":
+        raise InputError("--address names a Ray cluster: use it with --executor ray")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     load_hand(hand, mano_path=mano_path)  # fail early on a missing MANO file
@@ -255,7 +276,7 @@ def build_dataset(preset: BuildPreset, out_dir: str | Path, *, workers: int = 2,
     start = time.perf_counter()
     with tqdm(total=len(jobs), initial=len(jobs) - len(todo), desc=f"data build ({preset.name})", unit="obj",
               disable=not progress, dynamic_ncols=True) as bar, _terminate_as_interrupt():
-        _run_all(todo, preset, seed, out_dir, key, hand, mano_path, workers, bar)
+        _run_all(todo, preset, seed, out_dir, key, hand, mano_path, workers, bar, executor, address)
     wall = time.perf_counter() - start
     shards, digest = assemble(out_dir, jobs, hand)
     built = {j.obj_id for j in todo}
@@ -275,6 +296,7 @@ def build_dataset(preset: BuildPreset, out_dir: str | Path, *, workers: int = 2,
             "wall_time_s": wall,
             "objects_built": len(todo),
             "workers": workers,
+            "executor": executor,
             "object_seconds_total": float(sum(s.seconds for s in shards)),
             # CPU time does not depend on what else runs on the machine: the fairer rate.
             "object_cpu_seconds_total": float(sum(s.cpu_seconds for s in shards)),
