@@ -175,6 +175,10 @@ def test_every_family_is_valid_labelled_and_in_size(category, family):
         for axis, (a, b) in spec.extents.items():
             assert a - 1e-6 <= size[AXIS[axis]] <= b + 1e-6, (seed, axis, size)
         sizes.append(size)
+        lo, hi = pm.vertices.min(0), pm.vertices.max(0)  # the canonical frame, as test_size_and_frame
+        assert lo[2] == pytest.approx(0.0, abs=1e-9) and (lo[:2] < 0).all() and (hi[:2] > 0).all()
+        if category != "scissors":
+            assert np.abs(pm.vertices[pm.vertices[:, 2] < 0.002, :2].mean(0)).max() < 0.005
     assert not np.allclose(*sizes)
 
 
