@@ -3,7 +3,8 @@
 Topics (relative): in ``task`` (std_msgs/String); out ``grasp_prompt``
 (String, the template prompt, e.g. "Grasp the handle of the knife"),
 ``task/answer`` (String JSON: ``request_id``, ``task``, ``ok``, ``error`` and
-the TaskAnswer's ``category``, ``part``, ``prompt``, ``reason``, ``source``)
+the TaskAnswer's ``category``, ``part``, ``prompt``, ``reason``, ``source``,
+``unknown_object``)
 and ``task/status`` (DiagnosticArray).
 
 Parsing runs on a worker thread, so a slow or dead endpoint never blocks
@@ -12,7 +13,9 @@ the executor; with ``backend:=openai`` one task takes at most
 nonsense degrades to the offline parser: the answer's source says
 "offline (fallback: WHY)", and the node logs a warning and publishes a WARN
 status. An ambiguous or unknown task publishes no prompt: only the answer,
-whose reason asks for what is missing, and a WARN status. A bad task (empty,
+whose reason asks for what is missing, and a WARN status; a task about an
+object the project does not have ("grasp the banana") names it in
+``unknown_object`` and grasps nothing else instead. A bad task (empty,
 binary, too long) gets an ``ok: false`` answer and an ERROR status.
 """
 from __future__ import annotations
@@ -33,6 +36,7 @@ from msg_adapters.grasp_msgs import MAX_ECHOED_PROMPT, diagnostic_array
 from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
 from t2g_core.errors import InputError
 from t2g_core.tasks import BACKENDS, TaskAnswer, TaskParser, make_task_parser
+from t2g_core.tasks.answer import ANSWER_FIELDS
 from t2g_ros import params, qos
 from t2g_ros.node_runner import node_main
 from t2g_ros.params import ParamSpec
@@ -143,7 +147,7 @@ class TaskNode(Node):
 
     def _answer(self, req: TaskRequest, answer: TaskAnswer | None, message: str, level: str) -> None:
         """Publish the answer JSON and the status of a task, and log them."""
-        fields = answer.to_dict() if answer else dict.fromkeys(("category", "part", "prompt", "reason", "source"))
+        fields = answer.to_dict() if answer else dict.fromkeys(ANSWER_FIELDS)
         if answer is None:
             fields["reason"] = message
         ok = answer is not None
@@ -154,7 +158,7 @@ class TaskNode(Node):
         self.pub_status.publish(diagnostic_array(header, level, message, {
             "request_id": req.request_id, "latency_s": time.monotonic() - req.received,
             "source": fields["source"], "category": fields["category"], "part": fields["part"],
-            "prompt": fields["prompt"], "error": None if ok else message,
+            "prompt": fields["prompt"], "unknown_object": fields["unknown_object"], "error": None if ok else message,
         }, name=self.get_name()))
         # One call site per severity: rclpy refuses a severity change at the same call site.
         if level == "OK":

@@ -100,7 +100,8 @@ def _read_tasks(path: str) -> list[tuple[int, str]]:
 
 
 def _print_answer(task: str, answer: dict) -> None:
-    head = answer["prompt"] or "needs clarification"
+    unknown = answer.get("unknown_object")
+    head = answer["prompt"] or (f"unknown object: {unknown}" if unknown else "needs clarification")
     print(f"{task}\n  -> {head}\n     {answer['reason']} [{answer['source']}]")
 
 

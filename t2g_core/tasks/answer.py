@@ -1,7 +1,7 @@
 """The answer of every task parser, and its check against the known categories and parts."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Mapping
 
 from t2g_core.domain import taxonomy
@@ -14,7 +14,9 @@ class TaskAnswer:
     ``prompt`` is the template prompt for (category, part), or None when the
     task is ambiguous or unknown; ``reason`` then asks for what is missing.
     ``source`` names the back end ("offline", "openai:MODEL", or
-    "offline (fallback: ...)").
+    "offline (fallback: ...)"). ``unknown_object`` names the object the task
+    is about when no category stands for it ("banana"); category, part and
+    prompt are then None: no other object is grasped instead.
     """
 
     category: str | None
@@ -22,16 +24,14 @@ class TaskAnswer:
     prompt: str | None
     reason: str
     source: str
+    unknown_object: str | None = None
 
     def to_dict(self) -> dict[str, str | None]:
-        """Exactly ``{"category", "part", "prompt", "reason", "source"}``."""
-        return {
-            "category": self.category,
-            "part": self.part,
-            "prompt": self.prompt,
-            "reason": self.reason,
-            "source": self.source,
-        }
+        """Exactly ``ANSWER_FIELDS``: category, part, prompt, reason, source, unknown_object."""
+        return {name: getattr(self, name) for name in ANSWER_FIELDS}
+
+
+ANSWER_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(TaskAnswer))
 
 
 class InvalidAnswer(ValueError):
@@ -55,12 +55,16 @@ def make_answer(
     reason: str,
     source: str,
     known: Mapping[str, tuple[str, ...]],
+    unknown_object: str | None = None,
 ) -> TaskAnswer:
     """A validated TaskAnswer: the prompt exists only for a known (category, part).
 
     Raises InvalidAnswer when ``category`` is not in ``known`` or ``part`` is not
-    one of its parts (a part without a category is invalid too).
+    one of its parts (a part without a category is invalid too), or when an
+    ``unknown_object`` comes with a category.
     """
+    if unknown_object is not None and category is not None:
+        raise InvalidAnswer(f"the unknown object {unknown_object!r} cannot also be the {category!r}")
     if category is not None and category not in known:
         raise InvalidAnswer(f"unknown category {category!r}")
     if part is not None:
@@ -69,4 +73,4 @@ def make_answer(
         if part not in known[category]:
             raise InvalidAnswer(f"{category!r} has no part {part!r}")
     prompt = prompt_for(category, part) if category is not None and part is not None else None
-    return TaskAnswer(category, part, prompt, reason, source)
+    return TaskAnswer(category, part, prompt, reason, source, unknown_object)

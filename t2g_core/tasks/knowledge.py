@@ -21,6 +21,8 @@ from t2g_core.text.vocabulary import vocabulary
 
 UNSUPPORTED = "unsupported"  # activity name of the unsupported-activity phrases
 UNSUPPORTED_PRIORITY = 20
+# Tables of category -> part that an activity's ``parts`` may name instead of listing its own.
+PART_TABLES = ("use_parts", "carry_parts")
 
 
 @dataclass(frozen=True)
@@ -32,16 +34,26 @@ class Activity:
     why: str  # reason template with {category} and {part}
     parts: Mapping[str, str]  # category -> part
     weights: Mapping[str, float]  # category -> how strongly the activity implies it
+    moves: bool = False  # the hand moves the object itself (hand over, put away): what it acts on is held
 
 
 @dataclass(frozen=True)
 class Thing:
-    """A word for something a task mentions: an object word implying categories, or an unknown object."""
+    """A word for something a task mentions: an object word implying categories, or an unknown object.
+
+    ``worked_on``: a thing a tool works on (an apple is cut with a knife). It
+    implies the tool only when a task does something to it with one; a task
+    that grasps or moves it, does to it what is done by hand (``by_hand``
+    activities: a banana is peeled by hand), or does nothing to it, is about
+    the thing itself, which no category stands for.
+    """
 
     name: str
     default: Mapping[str, float]  # category -> weight; empty for an unknown object
     by_activity: Mapping[str, Mapping[str, float]]  # activity name -> weights replacing the default
     unknown: bool = False
+    worked_on: bool = False
+    by_hand: frozenset[str] = frozenset()
 
     def weights(self, activity: str | None) -> Mapping[str, float]:
         return self.by_activity.get(activity, self.default) if activity else self.default
@@ -73,16 +85,17 @@ def knowledge() -> Knowledge:
 def build_knowledge(data: dict) -> Knowledge:
     """A Knowledge from the YAML structure; raises ValueError on an unknown category or part."""
     irregular = vocabulary().irregular
-    use_parts = dict(data["use_parts"])
-    _check_parts(use_parts, "use_parts")
+    named_parts = {key: dict(data[key]) for key in PART_TABLES}
+    for key, table in named_parts.items():
+        _check_parts(table, key)
 
     activities: dict[str, Activity] = {}
     act_matcher: PhraseMatcher[str] = PhraseMatcher()
     for name, a in data["activities"].items():
-        parts = use_parts if a["parts"] == "use_parts" else dict(a["parts"])
+        parts = named_parts[a["parts"]] if isinstance(a["parts"], str) else dict(a["parts"])
         _check_parts(parts, f"activity {name!r}")
         weights = {c: float(a.get("weights", {}).get(c, 1.0)) for c in parts}
-        activities[name] = Activity(name, int(a["priority"]), a["why"], parts, weights)
+        activities[name] = Activity(name, int(a["priority"]), a["why"], parts, weights, bool(a.get("moves", False)))
         for pattern in a["phrases"]:
             for phrase in expand(pattern):
                 act_matcher.add(stem_phrase(phrase, irregular), name)
@@ -92,21 +105,25 @@ def build_knowledge(data: dict) -> Knowledge:
             act_matcher.add(stem_phrase(phrase, irregular), UNSUPPORTED)
 
     things: PhraseMatcher[Thing] = PhraseMatcher()
-    for names, spec in data["objects"].items():
-        default = {c: float(w) for c, w in spec["default"].items()}
-        by_act = {act: {c: float(w) for c, w in ws.items()} for act, ws in spec.items() if act != "default"}
-        for ws in (default, *by_act.values()):
-            _check_categories(ws, f"object {names!r}")
-        unknown_acts = set(by_act) - set(activities)
-        if unknown_acts:
-            raise ValueError(f"object {names!r}: unknown activities {sorted(unknown_acts)}")
-        for name in names.split("|"):
-            things.add(stem_phrase(name, irregular), Thing(name, default, by_act))
+    for section, worked_on in (("objects", False), ("worked_on", True)):
+        for names, spec in data[section].items():
+            default = {c: float(w) for c, w in spec["default"].items()}
+            by_hand = frozenset(spec.get("by_hand", ()))
+            by_act = {act: {c: float(w) for c, w in ws.items()} for act, ws in spec.items()
+                      if act not in ("default", "by_hand")}
+            for ws in (default, *by_act.values()):
+                _check_categories(ws, f"object {names!r}")
+            unknown_acts = (set(by_act) | by_hand) - set(activities)
+            if unknown_acts:
+                raise ValueError(f"object {names!r}: unknown activities {sorted(unknown_acts)}")
+            for name in names.split("|"):
+                things.add(stem_phrase(name, irregular), Thing(name, default, by_act, worked_on=worked_on,
+                                                               by_hand=by_hand))
     for name in data["unknown_objects"]:
         things.add(stem_phrase(name, irregular), Thing(name, {}, {}, unknown=True))
 
     cues: PhraseMatcher[str] = PhraseMatcher((stem_phrase(c, irregular), c) for c in data["grasp_cues"])
-    return Knowledge(activities, act_matcher, things, cues, use_parts, data["use_why"])
+    return Knowledge(activities, act_matcher, things, cues, named_parts["use_parts"], data["use_why"])
 
 
 def _check_categories(weights: Mapping[str, object], where: str) -> None:

@@ -7,8 +7,14 @@ task names ("the knife"); else the one the task implies: activities ("cut":
 knife or scissors), object words ("apple": knife) and part words ("cap":
 bottle) add up per category, restricted to the categories the activities
 apply to; a tie asks which object is meant. A named destination ("into
-the mug") is never the object. Tasks about objects or activities the
-project does not have ("whisk the eggs") get a clarifying answer.
+the mug") is never the object. A thing a tool works on implies the tool
+only when the task works on it with one ("cut the apple": a knife); a task
+that grasps or moves the thing itself ("grasp the banana", "hand me the
+apple"), does to it what is done by hand ("peel a banana") or does nothing
+to it is about that thing, and an object the project does not have gets an
+"unknown object" answer (``unknown_object`` set, no category, no prompt),
+never another category. Tasks about activities the project has no object
+for ("whisk the eggs") get a clarifying answer.
 
 Part. A part the task tells the hand to hold ("by the blade"); else the
 part the highest-priority activity needs (handing over beats what the
@@ -77,6 +83,9 @@ class OfflineTaskParser(TaskParser):
         named = cat_m.categories[0] if cat_m else None
         part_skip = None if cat_m is None or is_compound(cat_m) else cat_m
 
+        unknown = self._unknown_object(r) if named is None else None
+        if unknown is not None:  # even with an object in view: never another object instead
+            return unknown
         if category is not None and named is not None and named != category:
             return self._ask(
                 None,
@@ -103,9 +112,11 @@ class OfflineTaskParser(TaskParser):
         acts = [
             (self.kb.activities[name], m) for m in self.kb.activity_matcher.find(tokens) for name in m.payloads
         ]
-        acts.sort(key=lambda am: (-am[0].priority, am[1].start))
         thing_matches = self.kb.thing_matcher.find(tokens)
         mentions = find_mentions(tokens, self.vocab)
+        # A word inside an object's name is no activity: "pump" in "pump bottle".
+        acts = [(a, m) for a, m in acts if not any(_inside(m, x) for x in mentions)]
+        acts.sort(key=lambda am: (-am[0].priority, am[1].start))
         # Across the two vocabularies the longer phrase wins too: "bottle opener" is no bottle.
         mentions = [m for m in mentions if not any(_inside(m, t) for t in thing_matches)]
         things = [(t, m) for m in thing_matches if not any(_inside(m, x) for x in mentions) for t in m.payloads]
@@ -118,21 +129,54 @@ class OfflineTaskParser(TaskParser):
     # -- which object ------------------------------------------------------
 
     def _unsupported(self, r: _Reading) -> str | None:
-        """A reason to ask, when the task is about something the project has no object for.
+        """A reason to ask, when the task's activity needs an object the project does not have.
 
         An unsupported activity ("whisk the eggs") asks unless a supported one
-        of higher priority is there too; an unknown object ("the spoon") asks
-        unless other words imply a known object.
+        of higher priority is there too.
         """
-        support = self._object_support(r)
         unsup = [m for a, m in r.activities if a.name == UNSUPPORTED]
         top_supported = max((a.priority for a, _ in self._supported(r)), default=-1)
         if unsup and top_supported <= self.kb.activities[UNSUPPORTED].priority:
             return f"'{r.words(unsup[0])}' needs an object I do not have; {self._known_objects()}"
-        unknown = [t for t, _ in r.things if t.unknown]
-        if unknown and not support:
-            return f"I have no {unknown[0].name!r}; {self._known_objects()}"
         return None
+
+    def _unknown_object(self, r: _Reading) -> TaskAnswer | None:
+        """The unknown-object answer, when the task is about an object no category stands for.
+
+        That is an unknown object ("the spoon") or a worked-on thing the task
+        is about itself ("grasp the banana"), unless other words imply a known
+        object ("the spoon next to the coffee").
+        """
+        unknown = [t for t, m in r.things if t.unknown or self._about_itself(r, t, m)]
+        if not unknown or self._object_support(r):
+            return None
+        name = unknown[0].name
+        why = (f"Unknown object {name!r}: it is none of the objects I can grasp, and I grasp no other "
+               f"object instead; {self._known_objects()}")
+        return make_answer(None, None, why, self.source, self.known, unknown_object=name)
+
+    def _about_itself(self, r: _Reading, thing: Thing, m: Match[Thing]) -> bool:
+        """Whether the task is about a worked-on ``thing`` itself rather than a tool's work on it.
+
+        It is when the task names no activity at all ("the banana"), or when
+        it sits in a moving phrase ("put the apple in the fridge"), or when
+        the nearest grasp cue or activity before it (at most CUE_WINDOW words)
+        grasps or moves it ("hold the apple", "hand me the apple") or is done
+        to it by hand ("peel a banana"). A cue word inside an activity's
+        phrase ("lift the cookies off": flipping) is that activity's.
+        """
+        if not thing.worked_on:
+            return False
+        acts = self._supported(r)
+        if not acts:
+            return True
+        if any(a.moves and am.start < m.start and m.end <= am.end for a, am in acts):
+            return True  # in a moving phrase's gap: "put the cheese in the fridge"
+        before = [(am.end, a.moves or a.name in thing.by_hand) for a, am in acts
+                  if 0 <= m.start - am.end <= CUE_WINDOW]
+        before += [(e, True) for e in r.cue_ends if 0 <= m.start - e <= CUE_WINDOW
+                   and not any(am.start < e <= am.end for _, am in acts)]
+        return bool(before) and max(before)[1]
 
     def _object_support(self, r: _Reading) -> dict[str, float]:
         """Per category: the votes of object words and part words (not of activities).
@@ -146,8 +190,8 @@ class OfflineTaskParser(TaskParser):
         not_part = None if cat_m is None or is_compound(cat_m) else cat_m
         acts = [a.name for a, _ in self._supported(r)]
         votes: dict[str, float] = defaultdict(float)
-        for thing, _ in r.things:
-            if thing.unknown:
+        for thing, m in r.things:
+            if thing.unknown or self._about_itself(r, thing, m):
                 continue
             chosen = next((a for a in acts if a in thing.by_activity), None)
             for c, w in thing.weights(chosen).items():

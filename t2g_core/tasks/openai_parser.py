@@ -1,12 +1,16 @@
 """Task parsing by a chat model, validated; any failure falls back to the offline parser.
 
 The model sees the known categories and parts and answers JSON
-``{"category", "part", "reason"}``. Its answer is read defensively (JSON in
-code fences or prose, display names for keys) and must name a known
-category and one of its parts, or null for a clarifying answer; the prompt
-is always built from the template, never from the model's text. On a
-ChatError or an invalid answer the offline parser answers instead, with a
-logged warning and ``source`` "offline (fallback: WHY)".
+``{"category", "part", "unknown_object", "reason"}``. Its answer is read
+defensively (JSON in code fences or prose, display names for keys) and must
+name a known category and one of its parts, or null for a clarifying
+answer, or name the ``unknown_object`` a task is about (no category then);
+the prompt is always built from the template, never from the model's text.
+An answer that names a category for a task the offline reading finds is
+about an unknown object ("grasp the banana") is rejected: no other object
+is ever grasped instead. On a ChatError or an invalid answer the offline
+parser answers instead, with a logged warning and ``source``
+"offline (fallback: WHY)".
 """
 from __future__ import annotations
 
@@ -23,6 +27,7 @@ from t2g_core.text.vocabulary import KnownParts
 
 log = logging.getLogger(__name__)
 MAX_REASON_CHARS = 300
+MAX_OBJECT_CHARS = 60
 _CONTROL = re.compile(r"[\x00-\x1f\x7f]")
 
 SYSTEM_PROMPT = """You map a task for a robot to the object and the object part its hand must grasp.
@@ -34,10 +39,17 @@ opening or closing a bottle -> bottle cap; dispensing soap or lotion -> pump dis
 hammering a nail -> hammer handle; driving screws -> screwdriver handle; light in the dark -> flashlight body.
 - When the robot hands an object to a person, it holds the part away from the receiver: \
 knife blade, scissors blades, hammer head, screwdriver shaft, mug body, frying pan pan.
+- When the robot moves an object (put away, carry, store, relocate), it grasps the object's body: \
+mug body, bottle body, pump dispenser body, wine glass bowl; tools by their handle.
+- If the task is about an object that is not in the list (for example "grasp the banana", \
+"peel a banana"), never answer another object instead: answer null for category and part and put \
+the object's name in "unknown_object". An object in the list that works on it ("cut the banana": \
+knife handle) is fine.
 - If an object in view is given, answer for that object.
 - If the task does not determine one known object and one of its parts, answer null for both \
 (or the object and a null part) and ask for what is missing in "reason".
-Answer with one JSON object only: {{"category": key or null, "part": key or null, "reason": one short sentence}}."""
+Answer with one JSON object only: {{"category": key or null, "part": key or null, \
+"unknown_object": name or null, "reason": one short sentence}}."""
 
 
 class OpenAITaskParser(TaskParser):
@@ -54,7 +66,9 @@ class OpenAITaskParser(TaskParser):
     def _parse(self, task: str, category: str | None) -> TaskAnswer:
         try:
             text = self.client.complete(self.messages(task, category), json_mode=True)
-            return self.read_answer(text, category)
+            answer = self.read_answer(text, category)
+            self._check_no_substitute(answer, task, category)
+            return answer
         except (ChatError, InvalidAnswer) as exc:
             why = str(exc) if str(exc).startswith("openai") else f"openai answer unusable: {exc}"
             log.warning("task parser %s failed (%s); answering offline", self.source, why)
@@ -68,6 +82,18 @@ class OpenAITaskParser(TaskParser):
             {"role": "user", "content": user},
         ]
 
+    def _check_no_substitute(self, answer: TaskAnswer, task: str, category: str | None) -> None:
+        """InvalidAnswer when the model names a category for a task about an unknown object.
+
+        The offline reading decides (deterministic, milliseconds): a model may
+        not turn "grasp the banana" into the knife.
+        """
+        if answer.category is None:
+            return
+        unknown = self.fallback.parse(task, category).unknown_object
+        if unknown is not None:
+            raise InvalidAnswer(f"openai answered the {answer.category!r} for the unknown object {unknown!r}")
+
     def read_answer(self, text: str, category: str | None) -> TaskAnswer:
         """A validated answer from the model's reply; raises ChatError or InvalidAnswer."""
         obj = extract_json(text)
@@ -75,7 +101,11 @@ class OpenAITaskParser(TaskParser):
             raise ChatError(f"openai answer is a JSON {type(obj).__name__}, not an object")
         cat = self._key(obj.get("category"), "category")
         part = self._key(obj.get("part"), "part")
-        if category is not None:
+        # With a category, a named unknown object is only what the tool works on ("cut the banana").
+        unknown = self._name(obj.get("unknown_object")) if cat is None else None
+        if unknown is not None:
+            part = None
+        elif category is not None:
             if cat is None:
                 cat = category
             elif cat != category:
@@ -85,9 +115,19 @@ class OpenAITaskParser(TaskParser):
             reason = "the model gave no reason"
         reason = " ".join(_CONTROL.sub(" ", reason).split())[:MAX_REASON_CHARS]
         try:
-            return make_answer(cat, part, reason, self.source, self.known)
+            return make_answer(cat, part, reason, self.source, self.known, unknown_object=unknown)
         except InvalidAnswer as exc:
             raise InvalidAnswer(f"openai answer invalid: {exc}") from exc
+
+    @staticmethod
+    def _name(value: object) -> str | None:
+        """The model's ``unknown_object`` as plain lower-case text; None for null or empty."""
+        if value is None:
+            return None
+        if not isinstance(value, str):
+            raise InvalidAnswer(f"openai answer invalid: unknown_object is a {type(value).__name__}, not a string")
+        name = " ".join(_CONTROL.sub(" ", value).lower().split())[:MAX_OBJECT_CHARS]
+        return None if name in ("", "null", "none") else name
 
     def _key(self, value: object, what: str) -> str | None:
         """A taxonomy-style key from the model's value ("Frying pan" -> "frying_pan"); None for null."""

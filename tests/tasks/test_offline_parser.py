@@ -73,6 +73,7 @@ def test_answers_are_complete_and_consistent():
         "prompt": "Grasp the handle of the knife",
         "reason": ans.reason,
         "source": "offline",
+        "unknown_object": None,
     }
     assert json.loads(json.dumps(ans.to_dict())) == ans.to_dict()
     assert PARSER.parse("cut the bread") == ans  # deterministic
@@ -141,3 +142,58 @@ def test_random_word_salad_never_answers_outside_known_parts():
         else:
             assert ans.prompt is None
     assert kb.activities  # the knowledge base was loaded
+
+
+@pytest.mark.parametrize(
+    "task, thing",
+    [
+        ("grasp the banana", "banana"),
+        ("I want to peel a banana", "banana"),
+        ("hold the apple", "apple"),
+        ("hand me the bread", "bread"),
+        ("put the cheese in the fridge", "cheese"),
+        ("a banana", "banana"),
+        ("grab the spoon", "spoon"),
+    ],
+)
+def test_objects_outside_the_taxonomy_get_an_unknown_object_answer(task, thing):
+    ans = PARSER.parse(task)
+    assert (ans.category, ans.part, ans.prompt) == (None, None, None)
+    assert ans.unknown_object == thing
+    assert ans.reason.lower().startswith(f"unknown object '{thing}'")
+
+
+@pytest.mark.parametrize(
+    "task, category, part",
+    [  # a tool's work on a thing still implies the tool
+        ("cut the banana", "knife", "handle"),
+        ("peel an apple", "knife", "handle"),
+        ("bring me something to cut the bread with", "knife", "blade"),
+        ("grasp the knife and slice the banana", "knife", "handle"),
+    ],
+)
+def test_a_tools_work_on_a_thing_implies_the_tool(task, category, part):
+    ans = PARSER.parse(task)
+    assert (ans.category, ans.part, ans.unknown_object) == (category, part, None), ans.reason
+
+
+@pytest.mark.parametrize(
+    "task, category, part",
+    [  # moving an object: its body, not the part it is used by
+        ("put the mug away", "mug", "body"),
+        ("move the bottle to the shelf", "bottle", "body"),
+        ("put the soap dispenser back", "pump_dispenser", "body"),
+        ("carry the torch to the garage", "flashlight", "body"),
+        ("store the hammer in the drawer", "hammer", "handle"),
+        ("pass me the mug", "mug", "body"),
+        ("give the lotion bottle to grandma", "pump_dispenser", "body"),
+    ],
+)
+def test_moving_or_handing_over_grasps_the_body(task, category, part):
+    ans = PARSER.parse(task)
+    assert (ans.category, ans.part) == (category, part), ans.reason
+
+
+def test_moving_a_container_is_not_using_it():
+    for task, category in (("put the mug away", "mug"), ("put the soap dispenser back", "pump_dispenser")):
+        assert PARSER.parse(task).part != knowledge().use_parts[category]

@@ -10,11 +10,12 @@ from t2g_core.tasks import OfflineTaskParser, OpenAIChatClient, OpenAITaskParser
 from t2g_core.tasks.openai_client import _endpoint
 from t2g_core.text.chat import ChatError
 
-TIMEOUT = 0.4
+TIMEOUT = 0.4  # for the tests of timeouts: the "sleep" server answers after 1.5 s
+ANSWER_TIMEOUT = 10.0  # for the others: a server that answers must not time out on a loaded machine
 SLACK = 0.6  # thread start, offline fallback, a loaded CI machine
 
 
-def _parser(fake_server, mode: str, *, retries: int = 1, timeout: float = TIMEOUT) -> OpenAITaskParser:
+def _parser(fake_server, mode: str, *, retries: int = 1, timeout: float = ANSWER_TIMEOUT) -> OpenAITaskParser:
     client = OpenAIChatClient(f"{fake_server.base}/{mode}/v1", "fake-model", timeout=timeout, retries=retries)
     return OpenAITaskParser(client)
 
@@ -75,7 +76,7 @@ def test_no_key_no_authorization_header(fake_server, monkeypatch):
     ],
 )
 def test_failures_fall_back_to_offline_within_the_time_bound(fake_server, mode, why, caplog):
-    parser = _parser(fake_server, mode)
+    parser = _parser(fake_server, mode, timeout=TIMEOUT if mode == "sleep" else ANSWER_TIMEOUT)
     t0 = time.monotonic()
     ans = parser.parse("hand me the knife")
     elapsed = time.monotonic() - t0
@@ -134,7 +135,7 @@ def test_answer_for_another_object_than_the_one_in_view_is_rejected(fake_server)
 
 
 def test_known_parts_extend_what_the_model_may_answer(fake_server):
-    client = OpenAIChatClient(f"{fake_server.base}/unknown_category/v1", "m", timeout=TIMEOUT)
+    client = OpenAIChatClient(f"{fake_server.base}/unknown_category/v1", "m", timeout=ANSWER_TIMEOUT)
     ans = OpenAITaskParser(client, known_parts={"teapot": ("spout", "handle", "lid")}).parse("pour tea")
     assert (ans.category, ans.part, ans.prompt) == ("teapot", "spout", "Grasp the spout of the teapot")
     assert "teapot" in fake_server.requests[-1]["body"]["messages"][0]["content"]
@@ -173,3 +174,22 @@ def test_factory(fake_server):
     assert isinstance(p, OpenAITaskParser) and p.source == "openai:fm"
     with pytest.raises(InputError, match="back end"):
         make_task_parser("gpt")
+
+
+def test_an_unknown_object_answer_is_read(fake_server):
+    ans = _parser(fake_server, "unknown_object").parse("grasp the banana")
+    assert (ans.category, ans.part, ans.prompt, ans.unknown_object) == (None, None, None, "banana")
+    assert ans.source == "openai:fake-model"
+    assert "unknown_object" in fake_server.requests[-1]["body"]["messages"][0]["content"]
+
+
+@pytest.mark.parametrize("task, category", [("I want to peel a banana", None), ("grasp the banana", "knife")])
+def test_a_model_may_not_grasp_another_object_for_an_unknown_one(fake_server, task, category):
+    ans = _parser(fake_server, "peeling_knife").parse(task, category)
+    assert (ans.category, ans.part, ans.prompt, ans.unknown_object) == (None, None, None, "banana")
+    assert ans.source.startswith("offline (fallback: openai answered the 'knife' for the unknown object 'banana'")
+
+
+def test_a_tool_for_an_unknown_thing_is_kept(fake_server):
+    ans = _parser(fake_server, "peeling_knife").parse("cut the banana into slices")
+    assert (ans.category, ans.part, ans.source) == ("knife", "handle", "openai:fake-model")

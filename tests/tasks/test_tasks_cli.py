@@ -8,7 +8,7 @@ import pytest
 
 from t2g_core.cli import main
 
-KEYS = ["category", "part", "prompt", "reason", "source"]
+KEYS = ["category", "part", "prompt", "reason", "source", "unknown_object"]
 
 
 def _json(capsys):

@@ -24,16 +24,36 @@ use_parts:
   ladle: handle
 use_why: "using the {category}: grasp its {part}"
 
+# The part grasped to move an object (put away, carry, store): its body, not
+# the part it is used by. Containers are carried by their body, tools by
+# their handle (the blade, head or shaft is the working end).
+carry_parts:
+  mug: body
+  bottle: body
+  knife: handle
+  scissors: handles
+  hammer: handle
+  frying_pan: handle
+  screwdriver: handle
+  pump_dispenser: body
+  wine_glass: bowl
+  flashlight: body
+  spatula: handle
+  ladle: handle
+
 # Words before a named part that mean "this is where the hand goes".
 grasp_cues: [grasp, grab, hold, take, pick, seize, clutch, grip, by, at, touch, lift, carry, catch, hang on, get hold]
 
 # priority: when several activities are found, the highest decides the part
 # (handing over beats what the receiver will do with the object).
-# parts: category -> part. weights: how strongly the activity implies a
-# category (default 1).
+# parts: category -> part, or the name of a table above (use_parts,
+# carry_parts). weights: how strongly the activity implies a category
+# (default 1). moves: true for activities that move the object itself, so a
+# thing they act on ("hand me the apple") is the object held, not a tool's work.
 activities:
   handover:
     priority: 30
+    moves: true
     why: "handing the {category} over: the giver holds the {part} so the receiver can take the other end"
     phrases:
       - "hand|pass|give|bring|fetch|get|take|deliver|offer|toss|lend|return * me|him|her|them|us|someone|somebody|anyone|anybody|person|friend|guest|colleague|coworker|partner|child|kid|son|daughter|wife|husband|mom|mum|dad|chef|cook|customer|visitor|neighbour|neighbor|helper|assistant|nurse|surgeon|doctor|boss|teacher|student|grandma|grandpa|brother|sister|receiver|recipient|user"
@@ -123,8 +143,6 @@ activities:
       - "dice"
       - "mince"
       - "carve"
-      - "peel"
-      - "pare"
       - "fillet"
       - "filet"
       - "julienne"
@@ -139,6 +157,16 @@ activities:
       - "core"
       - "gut"
       - "stab|spear"
+    parts:
+      knife: handle
+
+  peel:
+    priority: 20
+    why: "peeling with the {category}: grasp its {part}"
+    phrases:
+      - "peel"
+      - "pare"
+      - "skin"
     parts:
       knife: handle
 
@@ -375,6 +403,7 @@ activities:
 
   relocate:
     priority: 10
+    moves: true
     why: "moving the {category}: carry it by its {part}"
     phrases:
       - "put * away|back|down|aside"
@@ -396,7 +425,7 @@ activities:
       - "shelve"
       - "bring|take|carry|move * to|into * kitchen|sink|table|counter|shelf|drawer|cupboard|cabinet|dishwasher|stove|oven|fridge|garage|workshop|bench|desk|room|office|car|garden|bathroom|bedroom|rack|box"
       - "bring|take * back|outside|inside|upstairs|downstairs|away"
-    parts: use_parts
+    parts: carry_parts
 
   use:
     priority: 10
@@ -413,12 +442,34 @@ activities:
       - "hone"
     parts: use_parts
 
-# Things a task names that imply an object. default: category -> weight;
-# a key named after an activity replaces it when that activity is found
-# ("wine" is poured from a bottle but drunk from a glass).
+# Things a task names that imply an object on their own: what it holds (coffee:
+# a mug; soap: a pump dispenser) or what it is for (the dark: a flashlight).
+# default: category -> weight; a key named after an activity replaces it when
+# that activity is found ("wine" is poured from a bottle but drunk from a glass).
 objects:
+  # ladles
+  soup|broth|stew|chili|chilli|chowder|consomme|punch|porridge|curry|gravy|stock|bisque|gumbo|minestrone|borscht|goulash|casserole|dal: {default: {ladle: 2}}
+  sauce: {default: {ladle: 1, frying_pan: 1}}
+  # drinks
+  coffee|tea|cocoa|hot chocolate|latte|cappuccino|espresso|americano|mocha|chai|herbal tea|green tea|hot drink|cuppa|brew: {default: {mug: 2}}
+  wine|champagne|prosecco|merlot|cabernet|chardonnay|sauvignon|pinot|bubbly|sherry|cava|riesling|red wine|white wine|rose wine: {default: {wine_glass: 2}, pour: {bottle: 2}, fill: {wine_glass: 2}}
+  water|milk: {default: {bottle: 1, mug: 1}, pour: {bottle: 2}}
+  soda|cola|coke|lemonade|juice|sparkling water|mineral water|beer|lager|ale|cider|kombucha|iced tea|smoothie|sports drink|energy drink: {default: {bottle: 2}}
+  oil|olive oil|vinegar|dressing|syrup|ketchup|soy sauce|hot sauce|mustard: {default: {bottle: 2}}
+  # pump dispensers
+  soap|hand soap|liquid soap|lotion|hand lotion|hand cream|body lotion|moisturizer|moisturiser|shampoo|conditioner|sanitizer|sanitiser|hand sanitizer|hand sanitiser|body wash|shower gel|face wash|cleanser|dish soap|washing up liquid|sunscreen: {default: {pump_dispenser: 2}}
+  # flashlights
+  dark|darkness|night|nighttime|blackout|power outage|power cut|outage|basement|attic|cellar|cave|crawlspace|crawl space|tunnel|fuse box|breaker box|under the bed|under the sink|campsite|camping|night walk|shadows|pitch black|lights went out|lights are out|no light|no power: {default: {flashlight: 2}}
+
+# Things a tool works on (an apple is cut with a knife), in the format above.
+# One implies the tool only when the task does something to it with one; a
+# task that grasps it ("grasp the banana"), moves it ("hand me the apple"),
+# does to it what is done by hand (by_hand: activities such as peeling a
+# banana) or does nothing to it is about the thing itself: an unknown object.
+worked_on:
   # knives
-  apple|apples|pear|peach|plum|nectarine|mango|melon|watermelon|cantaloupe|pineapple|orange|lemon|lime|grapefruit|kiwi|papaya|avocado|banana|fruit: {default: {knife: 2}}
+  apple|apples|pear|peach|plum|nectarine|mango|melon|watermelon|cantaloupe|pineapple|orange|oranges|lemon|lime|grapefruit|kiwi|papaya|avocado|fruit: {default: {knife: 2}}
+  banana|bananas|mandarin|mandarins|clementine|clementines|tangerine|tangerines|satsuma|satsumas|lychee|lychees: {default: {knife: 2}, by_hand: [peel]}
   bread|loaf|baguette|bagel|roll|bun|sandwich|toast|croissant|sourdough: {default: {knife: 2}}
   tomato|onion|shallot|garlic|carrot|potato|cucumber|zucchini|courgette|pepper|capsicum|celery|lettuce|cabbage|broccoli|cauliflower|leek|eggplant|aubergine|mushroom|herb|herbs|parsley|basil|ginger|vegetable|vegetables|veggie|veggies|salad|radish|beet|pumpkin|squash: {default: {knife: 2}}
   cheese|butter|ham|salami|chicken|turkey|roast|meat|beef|pork|lamb|fish|salmon|tuna|cake|pie|tart|pizza|quiche|brisket|chorizo|tofu|cucumber|brie|cheddar: {default: {knife: 2}}
@@ -432,23 +483,11 @@ objects:
   # screwdrivers
   screw|screws|bolt|bolts|hinge|hinges|battery cover|battery compartment|paint can|paint tin|lid of the paint|flat pack|flatpack|ikea|furniture|bookshelf|cabinet door|outlet cover|switch plate|wall plate|socket cover|faceplate: {default: {screwdriver: 2}}
   # frying pans / spatulas / ladles
-  egg|eggs|omelette|omelet|frittata|stir fry|stirfry|fried rice|hash|mince: {default: {frying_pan: 2}}
+  egg|eggs|omelette|omelet|frittata|stir fry|stirfry|fried rice|hash|mince: {default: {frying_pan: 2}, by_hand: [peel]}
   pancake|pancakes|crepe|crepes|flapjack|flapjacks: {default: {spatula: 1, frying_pan: 1}, flip: {spatula: 2}, cook: {frying_pan: 2}}
   burger|burgers|patty|patties|hash brown|hash browns|cookie|cookies|brownie|brownies|lasagna|lasagne|grilled cheese|quesadilla|fried egg|fish fillet: {default: {spatula: 2}}
-  soup|broth|stew|chili|chilli|chowder|consomme|punch|porridge|curry|gravy|stock|bisque|gumbo|minestrone|borscht|goulash|casserole|dal: {default: {ladle: 2}}
-  sauce: {default: {ladle: 1, frying_pan: 1}}
   pot|stockpot|cauldron|tureen|saucepan: {default: {ladle: 1}}
-  # drinks
-  coffee|tea|cocoa|hot chocolate|latte|cappuccino|espresso|americano|mocha|chai|herbal tea|green tea|hot drink|cuppa|brew: {default: {mug: 2}}
-  wine|champagne|prosecco|merlot|cabernet|chardonnay|sauvignon|pinot|bubbly|sherry|cava|riesling|red wine|white wine|rose wine: {default: {wine_glass: 2}, pour: {bottle: 2}, fill: {wine_glass: 2}}
-  water|milk: {default: {bottle: 1, mug: 1}, pour: {bottle: 2}}
-  soda|cola|coke|lemonade|juice|sparkling water|mineral water|beer|lager|ale|cider|kombucha|iced tea|smoothie|sports drink|energy drink: {default: {bottle: 2}}
-  oil|olive oil|vinegar|dressing|syrup|ketchup|soy sauce|hot sauce|mustard: {default: {bottle: 2}}
   plant|plants|flowers|garden|seedlings: {default: {bottle: 1}}
-  # pump dispensers
-  soap|hand soap|liquid soap|lotion|hand lotion|hand cream|body lotion|moisturizer|moisturiser|shampoo|conditioner|sanitizer|sanitiser|hand sanitizer|hand sanitiser|body wash|shower gel|face wash|cleanser|dish soap|washing up liquid|sunscreen: {default: {pump_dispenser: 2}}
-  # flashlights
-  dark|darkness|night|nighttime|blackout|power outage|power cut|outage|basement|attic|cellar|cave|crawlspace|crawl space|tunnel|fuse box|breaker box|under the bed|under the sink|campsite|camping|night walk|shadows|pitch black|lights went out|lights are out|no light|no power: {default: {flashlight: 2}}
 
 # Activities that need an object the project does not have ("whisk the eggs":
 # a whisk); a task about one gets a clarifying answer unless it names an object.
