@@ -1,7 +1,7 @@
 """Profile ``Text2Grasp.synthesize``: per-stage wall and CPU times, then the op hot spots.
 
 Runs the pipeline on a procedural object (default: a mug, "grasp the handle
-of the mug", 20 grasps, default options) ``--runs`` times after warm-up runs,
+of the mug", 20 grasps, the ``--preset`` settings, default fast) ``--runs`` times after warm-up runs,
 prints the p50 / p95 of every stage (wall seconds) and of the process CPU
 time per run (less sensitive than wall time to other jobs on a shared
 machine), then, unless ``--no-ops``, the thread CPU time of one denoiser
@@ -10,7 +10,7 @@ call and of one optimisation iteration and their top ops under
 busy machine read the shares, not the absolute numbers).
 
 usage: python scripts/profile_pipeline.py [--checkpoints DIR] [--runs N] [--threads N (1; 0: torch's)]
-       [--grasps G] [--category mug] [--prompt TEXT] [--no-ops] [--json PATH]
+       [--preset fast|paper] [--grasps G] [--category mug] [--prompt TEXT] [--no-ops] [--json PATH]
 """
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ from t2g_core.models.blocks import condition_index
 from t2g_core.models.diffusion.sampler import prepare_denoiser
 from t2g_core.models.diffusion.schedule import DiffusionSchedule
 from t2g_core.optim import build_object_field
-from t2g_core.optim.contact_opt import energy, tip_index
+from t2g_core.optim.contact_opt import energy, tip_index, total_energy
 from t2g_core.pipeline.text2grasp import PipelineConfig
 
 
@@ -65,6 +65,7 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument("--threads", type=int, default=1,
                     help="PipelineConfig.num_threads: torch threads while a request runs (0: leave torch's)")
     ap.add_argument("--grasps", type=int, default=20)
+    ap.add_argument("--preset", choices=("fast", "paper"), default="fast", help="settings preset (default fast)")
     ap.add_argument("--category", default="mug")
     ap.add_argument("--prompt", default="grasp the handle of the mug")
     ap.add_argument("--rows", type=int, default=15, help="ops listed per profile")
@@ -72,7 +73,8 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument("--json", default=None, help="write the stage table here (- for stdout)")
     args = ap.parse_args(argv)
 
-    pipe = Text2Grasp.from_pretrained(args.checkpoints, config=PipelineConfig(num_threads=args.threads or None))
+    pipe = Text2Grasp.from_pretrained(args.checkpoints, config=PipelineConfig(num_threads=args.threads or None),
+                                      preset=args.preset)
     cloud = sample_surface(generate_object(args.category, 3), 5000, seed=1).points
     timings, cpu = [], []
     for i in tqdm(range(args.warmup + args.runs), desc="synthesize"):
@@ -83,7 +85,7 @@ def main(argv: list[str] | None = None) -> dict:
             timings.append(res.timings)
     table = _stage_table(timings, cpu)
     print(f"torch threads {torch.get_num_threads()} (synthesize runs with {pipe.config.num_threads or 'those'}), "
-          f"{args.grasps} grasps, {args.runs} warm runs")
+          f"{args.grasps} grasps, {args.runs} warm runs, preset {args.preset}")
     print(f"{'stage':<10} {'p50 s':>8} {'p95 s':>8}")
     for k, v in table.items():
         print(f"{k:<10} {v['p50']:8.3f} {v['p95']:8.3f}")
@@ -115,11 +117,11 @@ def main(argv: list[str] | None = None) -> dict:
 
         def iteration():
             terms = energy(pipe._skin, p, b, t, f, field, cfg, p.detach(), tips)
-            sum(terms[k].sum() for k in ("contact", "penetration", "limit", "self_collision", "prior")).backward()
+            total_energy(terms, cfg).sum().backward()
 
         _print_ops("one optimisation iteration (forward + backward)", iteration, args.rows)
     if args.json:
-        write_json({"threads": pipe.config.num_threads, "stages_s": table}, args.json)
+        write_json({"threads": pipe.config.num_threads, "preset": args.preset, "stages_s": table}, args.json)
     return table
 
 
