@@ -55,6 +55,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help=f"chance of a 1.5-3.5 cm missing patch per partial view (default {VIEW.patch_prob})")
     p.add_argument("--depth-noise", type=float, default=None,
                    help=f"depth noise std in metres at 0.5 m, growing with range squared (default {VIEW.depth_noise})")
+    p.add_argument("--hpr-exponent", type=float, default=None,
+                   help=f"hidden point removal radius exponent of partial views: larger keeps more of thin parts "
+                   f"(default {VIEW.hpr_exponent})")
     p.add_argument("--grasps-per-cloud", type=int, default=4,
                    help="grasps of one object sharing one augmented cloud in a batch (diffusion, vae)")
     p.add_argument("--text-encoder", default="minilm", choices=("minilm", "clip"))

@@ -172,7 +172,7 @@ def draw_sensor_view(
             base = views.random_rest_rotation(*(rest_poses or views.stable_rest_rotations(points)), rng)
         scene = points @ base.T
         viewpoint = views.random_viewpoint(scene, rng, elevation=(15.0, 75.0) if resting else None)
-        visible = views.hidden_point_removal(scene, viewpoint)
+        visible = views.hidden_point_removal(scene, viewpoint, opts.hpr_exponent)
         keep = np.ones(len(visible), dtype=bool)
         if resting:
             keep &= ~views.table_contact(scene[visible], TABLE_CLEARANCE)

@@ -22,13 +22,17 @@ class ViewOptions:
     train phrasings per (category, part) personalised prompts draw from (a fixed
     set, so the text encoder's cache holds them all; 0 = any of them).
 
-    Partial views only (all off by default; ``DEPTH_CAMERA`` holds typical values):
+    Partial views only (artefacts off by default; ``DEPTH_CAMERA`` holds typical values):
     rest_pose_prob: share shown lying in a stable resting pose on a table, seen
     from 15-75 degrees above it, the points within 2 mm of the table hidden.
     density_jitter: 0-1, how unevenly the camera samples the surface
     (``views.uneven_density_mask``). holes: up to this many small holes of
     3-8 mm radius. patch_prob: chance of one missing patch of 1.5-3.5 cm radius.
     depth_noise: std (m) of the depth error at 0.5 m range, growing with range squared.
+    hpr_exponent: the flipping radius exponent of hidden point removal
+    (``views.hidden_point_removal``): larger keeps more of the truly visible
+    points, thin parts above all, and lets more hidden ones through
+    (``scripts/bench_view_visibility.py`` measures both).
     """
 
     num_points: int = MODEL_POINTS
@@ -42,6 +46,7 @@ class ViewOptions:
     holes: int = 0
     patch_prob: float = 0.0
     depth_noise: float = 0.0
+    hpr_exponent: float = 1.5
 
     def __post_init__(self):
         if self.text_style not in TEXT_STYLES:
@@ -55,10 +60,13 @@ class ViewOptions:
             raise InputError("num_points must be positive and prompt_pool >= 0")
         if self.holes < 0 or not 0.0 <= self.depth_noise <= 0.02:
             raise InputError("holes must be >= 0 and depth_noise (m) within 0..0.02")
+        if not 0.5 <= self.hpr_exponent <= 3.5:
+            raise InputError("hpr_exponent must lie in 0.5..3.5")
 
 
 # Depth-camera artefacts like a tabletop RGB-D camera's (RealSense / Kinect class at 0.4-1 m).
-DEPTH_CAMERA = {"rest_pose_prob": 0.5, "density_jitter": 0.6, "holes": 4, "patch_prob": 0.3, "depth_noise": 0.001}
+DEPTH_CAMERA = {"rest_pose_prob": 0.5, "density_jitter": 0.6, "holes": 4, "patch_prob": 0.3, "depth_noise": 0.001,
+                "hpr_exponent": 2.2}
 HOLE_RADIUS = (0.003, 0.008)  # m
 PATCH_RADIUS = (0.015, 0.035)  # m
 TABLE_CLEARANCE = 0.002  # m

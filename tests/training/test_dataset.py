@@ -219,3 +219,12 @@ def test_resting_views_lie_on_a_stable_face_above_the_table(split):
         assert np.abs(face_normals @ down - 1.0).min() < 1e-6  # lies on one of its stable faces
         scene = full @ v.rot.T
         assert (scene[v.idx, 2] >= scene[:, 2].min() + TABLE_CLEARANCE - 1e-9).all()  # the table hides its contact
+
+
+def test_a_larger_hidden_point_removal_radius_keeps_more_of_the_view(split):
+    full = split.a["obj_points"][0].astype(np.float64)
+    kept = {e: [len(np.unique(draw_view(full, ViewOptions(num_points=4096, partial_prob=1.0, hpr_exponent=e),
+                                        np.random.default_rng(s))[0])) for s in range(6)] for e in (1.5, 2.2)}
+    assert all(a < b for a, b in zip(kept[1.5], kept[2.2]))
+    with pytest.raises(InputError):
+        ViewOptions(hpr_exponent=5.0)
