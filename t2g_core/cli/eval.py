@@ -13,9 +13,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "eval", help="tables 1 and 2 of the paper (PD, SIV, SD, diversity, part accuracy) on the test split",
         description="Evaluate the ground truth, the baselines, our model and its ablations on a built "
-        "dataset's test (and unseen) objects. quick: a few objects, ~4 min on 2 cores; full: everything.",
+        "dataset's test (and unseen) objects. quick: a few objects, ~4 min on 2 cores, on data_cache/tiny "
+        "(built there on first use, ~2 min); full: everything, on data_cache/default.",
     )
-    p.add_argument("--data", default=None, help="dataset folder (default: $T2G_DATA or data_cache/default)")
+    p.add_argument("--data", default=None,
+                   help="dataset folder (default: $T2G_DATA, else the preset's: quick data_cache/tiny, built "
+                   "there when missing; full data_cache/default)")
     p.add_argument("--preset", choices=("quick", "full"), default="quick")
     p.add_argument("--checkpoints", default=None, help="checkpoint folder (default: $T2G_CHECKPOINT_DIR or shipped)")
     p.add_argument("--rows", default=None, help="comma-separated rows to compute (default: all of the preset's)")
@@ -51,13 +54,15 @@ def run(args: argparse.Namespace) -> int:
     if args.segmentation:
         return run_segmentation(args)
     from t2g_core.eval import get_preset, markdown, parse_rows, run_eval
+    from t2g_core.eval.data import preset_data_dir
     from t2g_core.eval.picture import render_pictures
     from t2g_core.pipeline.presets import parse_presets
 
     preset = get_preset(args.preset).with_overrides(
         max_objects=args.objects, max_unseen_objects=args.unseen_objects, grasps_per_object=args.grasps,
         opt_iterations=args.opt_iterations, diffusion_steps=args.diffusion_steps)
-    result = run_eval(args.data, preset=preset, rows=parse_rows(args.rows), checkpoints=args.checkpoints,
+    data = preset_data_dir(preset, args.data, progress=not args.no_progress)
+    result = run_eval(data, preset=preset, rows=parse_rows(args.rows), checkpoints=args.checkpoints,
                       seed=args.seed, hand=args.hand, mano_path=args.mano_path, progress=not args.no_progress,
                       split=args.split, settings=parse_presets(args.settings))
     payload = result.to_json()

@@ -17,6 +17,10 @@ class EvalPreset:
     diffusion_steps / opt_iterations: None keeps the pipeline's defaults
     (T = 100, 200 iterations). input_points: points sampled from each mesh
     as the input cloud. picture_objects: objects shown in the picture.
+    data_dir: the dataset folder read when neither ``--data`` nor
+    ``$T2G_DATA`` names one (relative to the working directory).
+    data_build: the build preset (``t2g_core.data.presets``) that makes
+    ``data_dir`` when it holds no dataset yet; None: it must be built first.
     """
 
     name: str
@@ -28,6 +32,8 @@ class EvalPreset:
     opt_iterations: int | None = None
     input_points: int = 2048
     picture_objects: int = 4
+    data_dir: str = "data_cache/default"
+    data_build: str | None = None
 
     def __post_init__(self) -> None:
         for name in ("max_objects", "max_unseen_objects", "diffusion_steps", "opt_iterations"):
@@ -47,8 +53,10 @@ class EvalPreset:
 
 PRESETS: dict[str, EvalPreset] = {
     # Every row on two test objects and one unseen object, 6 grasps each, default pipeline
-    # settings: 2-4 minutes on 2 CPU cores (SD simulation and optimisation dominate).
-    "quick": EvalPreset("quick", max_objects=2, max_unseen_objects=1, grasps_per_object=6, picture_objects=2),
+    # settings: 2-4 minutes on 2 CPU cores (SD simulation and optimisation dominate). Runs on a
+    # fresh clone: the tiny build (four categories, ~2 minutes) is made on first use.
+    "quick": EvalPreset("quick", max_objects=2, max_unseen_objects=1, grasps_per_object=6, picture_objects=2,
+                        data_dir="data_cache/tiny", data_build="tiny"),
     # The whole table: every test and unseen object, 20 grasps each (the paper's protocol).
     "full": EvalPreset("full"),
 }

@@ -1,7 +1,7 @@
 """``t2g eval --segmentation``: TextSegNet's mean IoU of the named part on a split of a built dataset.
 
-The models issue's targets: mean IoU >= 0.90 with template prompts, >= 0.85
-with held-out phrasings, >= 0.80 on partial clouds (``TARGETS``).
+``TARGETS`` holds the mean IoU each condition should reach; the tables
+print it beside the measured one.
 
 For every object of the split (up to ``max_per_category`` per category)
 and every condition (``CONDITIONS``), one view of the object's stored

@@ -1,4 +1,4 @@
-"""The field's hand-grasp metrics (protocol: /work/shared/notes/metrics.md).
+"""The field's hand-grasp metrics; docs/METRICS.md says how each is computed and how ``t2g eval`` pools them.
 
 Inputs are plain arrays in metres in the object's canonical frame: hand
 vertices (G, V, 3), hand faces (F, 3) of a closed surface, joints
