@@ -23,8 +23,11 @@ class SettingsPreset:
     eta: 0 deterministic DDIM, 1 DDPM (``models.diffusion.sampler``);
     opt_iterations: the optimiser's step budget per grasp; opt_tolerance: a
     grasp stops when its energy fell by less than this share over
-    ``opt_window`` iterations (0: the whole budget); candidates_per_grasp:
-    grasps made, optimised and scored per grasp returned.
+    ``opt_window`` iterations (0: the whole budget); opt_lr_scale: the
+    optimiser's learning rates are the paper's times this (Adamax moves each
+    parameter by about its rate per iteration, so a shorter budget needs
+    larger steps to travel as far); candidates_per_grasp: grasps made,
+    optimised and scored per grasp returned.
     """
 
     name: str
@@ -33,6 +36,7 @@ class SettingsPreset:
     opt_iterations: int
     opt_tolerance: float
     opt_window: int
+    opt_lr_scale: float
     candidates_per_grasp: int
 
     def to_json(self) -> dict:
@@ -40,9 +44,9 @@ class SettingsPreset:
 
 
 FAST = SettingsPreset("fast", diffusion_steps=10, eta=0.0, opt_iterations=60, opt_tolerance=0.01, opt_window=10,
-                      candidates_per_grasp=2)
+                      opt_lr_scale=1.0, candidates_per_grasp=2)
 PAPER = SettingsPreset("paper", diffusion_steps=None, eta=1.0, opt_iterations=200, opt_tolerance=0.0,
-                       opt_window=10, candidates_per_grasp=2)
+                       opt_window=10, opt_lr_scale=1.0, candidates_per_grasp=2)
 PRESETS: dict[str, SettingsPreset] = {p.name: p for p in (FAST, PAPER)}
 DEFAULT_PRESET = FAST.name
 

@@ -56,7 +56,9 @@ class PipelineConfig:
     diffusion_steps: int | None = FAST.diffusion_steps  # None: the model's T (100)
     eta: float = FAST.eta  # 0: deterministic DDIM, 1: DDPM (models.diffusion.sampler)
     optim: OptimConfig = OptimConfig(iterations=FAST.opt_iterations, tolerance=FAST.opt_tolerance,
-                                     window=FAST.opt_window)
+                                     window=FAST.opt_window, lr_pose=OptimConfig.lr_pose * FAST.opt_lr_scale,
+                                     lr_betas=OptimConfig.lr_betas * FAST.opt_lr_scale,
+                                     lr_transl=OptimConfig.lr_transl * FAST.opt_lr_scale)
     field_points: int = 2048  # cloud points used for the fields, segment masks and scores
     min_part_points: int = 20  # fewer points on the named part: "part not found" (unknown category)
     part_fallback_share: float = 0.1  # known category, part rated low everywhere: its top 10 % of points
@@ -82,11 +84,14 @@ class PipelineConfig:
     gripper: GripperConfig | None = GripperConfig()
 
     def for_preset(self, preset: str | SettingsPreset) -> "PipelineConfig":
-        """This config with the sampler and optimiser settings of ``preset`` ("fast", "paper")."""
-        p = get_preset(preset)
+        """This config with the sampler and optimiser settings of ``preset`` ("fast", "paper"); the
+        learning rates become ``OptimConfig``'s defaults times the preset's ``opt_lr_scale``."""
+        p, paper = get_preset(preset), OptimConfig()
+        optim = replace(self.optim, iterations=p.opt_iterations, tolerance=p.opt_tolerance, window=p.opt_window,
+                        lr_pose=paper.lr_pose * p.opt_lr_scale, lr_betas=paper.lr_betas * p.opt_lr_scale,
+                        lr_transl=paper.lr_transl * p.opt_lr_scale)
         return replace(self, diffusion_steps=p.diffusion_steps, eta=p.eta, candidates_per_grasp=p.candidates_per_grasp,
-                       optim=replace(self.optim, iterations=p.opt_iterations, tolerance=p.opt_tolerance,
-                                     window=p.opt_window))
+                       optim=optim)
 
 
 class Text2Grasp:
