@@ -3,9 +3,10 @@
 Starts ``t2g-launch`` (grasp node + task node) as its own process, then from
 this process publishes the embedded demo cloud on ``object_cloud`` (best
 effort, like a depth camera, at 5 Hz) and the prompt on ``grasp_prompt``,
-receives ``grasps/result``, ``grasps/joint_states``, ``grasps/poses`` and
-``grasps/markers``, draws the received hand meshes on the cloud and prints a
-summary with the latency from prompt to result. A private ROS domain is used
+receives ``grasps/result``, ``grasps/joint_states``, ``grasps/poses``,
+``grasps/markers`` and the gripper grasps (``grasps/gripper_poses``,
+``grasps/gripper_markers``), draws the received hand meshes and grippers on
+the cloud and prints a summary with the latency from prompt to result. A private ROS domain is used
 unless ROS_DOMAIN_ID is set, so the demo never talks to other robots.
 """
 from __future__ import annotations
@@ -32,7 +33,7 @@ from t2g_core.data.examples import DEMO_FRAME_ID, DEMO_PROMPT, demo_cloud
 from t2g_ros import qos
 
 OUTPUTS = {"grasps/result": String, "grasps/joint_states": JointState, "grasps/poses": PoseArray,
-           "grasps/markers": MarkerArray}
+           "grasps/markers": MarkerArray, "grasps/gripper_poses": PoseArray, "grasps/gripper_markers": MarkerArray}
 
 
 def _meshes_from_markers(msg: MarkerArray) -> list[np.ndarray]:
@@ -42,7 +43,24 @@ def _meshes_from_markers(msg: MarkerArray) -> list[np.ndarray]:
     return [np.array([[p.x, p.y, p.z] for p in m.points]) for m in tris]
 
 
-def _picture(cloud: np.ndarray, soups: list[np.ndarray], out: Path, title: str) -> Path:
+def _grippers_from_markers(msg: MarkerArray | None) -> dict[int, list]:
+    """Per hand rank, the gripper's CUBE markers as box meshes (vertices, faces, colour)."""
+    import trimesh
+    from scipy.spatial.transform import Rotation
+
+    out: dict[int, list] = {}
+    for m in (msg.markers if msg is not None else []):
+        if m.type == Marker.CUBE and m.action == Marker.ADD:
+            box = trimesh.creation.box(extents=[m.scale.x, m.scale.y, m.scale.z])
+            q = m.pose.orientation
+            verts = Rotation.from_quat([q.x, q.y, q.z, q.w]).apply(box.vertices) + [m.pose.position.x,
+                                                                                    m.pose.position.y, m.pose.position.z]
+            out.setdefault(m.id // 3, []).append((verts, box.faces, (m.color.r, m.color.g, m.color.b, m.color.a)))
+    return out
+
+
+def _picture(cloud: np.ndarray, soups: list[np.ndarray], out: Path, title: str,
+             grippers: dict[int, list] | None = None) -> Path:
     from t2g_core.viz import palette
     from t2g_core.viz.grid import render_grid
     from t2g_core.viz.scene import Scene
@@ -52,7 +70,9 @@ def _picture(cloud: np.ndarray, soups: list[np.ndarray], out: Path, title: str) 
     cells = [Scene(points=pts, title="object_cloud")]
     for r, soup in enumerate(soups[:4]):
         faces = np.arange(len(soup)).reshape(-1, 3)
-        cells.append(Scene(meshes=[(soup, faces, colours[r])], points=pts, title=f"grasps/markers #{r + 1}"))
+        boxes = (grippers or {}).get(r, [])
+        cells.append(Scene(meshes=[(soup, faces, colours[r]), *boxes], points=pts,
+                           title=f"grasps/markers #{r + 1}" + (" + gripper" if boxes else "")))
     return render_grid([cells], out, cell_size=(320, 320), title=title)
 
 
@@ -148,14 +168,19 @@ def _report(args, out: Path, cloud, got, latency_s: float) -> int:
     soups = _meshes_from_markers(got["grasps/markers"]) if "grasps/markers" in got else []
     parts = [g["scores"].get("contact_part") for g in result["grasps"]]
     on_part = 100.0 * np.mean([p == result["part"] for p in parts]) if parts else 0.0
+    grippers = _grippers_from_markers(got.get("grasps/gripper_markers"))
     png = _picture(cloud, soups, out / "ros_demo.png",
                    f"{result['prompt']!r} over ROS 2: {len(result['grasps'])} grasps, "
-                   f"{on_part:.0f} % touch the {result['part']} most")
+                   f"{on_part:.0f} % touch the {result['part']} most", grippers)
     pipe = result["timings"].get("total", float("nan"))
     print(f"received grasps/result ({len(result['grasps'])} grasps, frame {result['frame_id']}), "
           f"grasps/joint_states ({len(got['grasps/joint_states'].name)} joints), "
           f"grasps/poses ({len(got['grasps/poses'].poses)} poses), grasps/markers ({len(soups)} hands)")
     print(f"part {result['part']!r} of the {result['category']}: {on_part:.0f} % of the grasps touch it most")
+    valid = [g["rank"] + 1 for g in result["grasps"] if g.get("gripper", {}).get("valid")]
+    if "grasps/gripper_poses" in got:
+        print(f"grasps/gripper_poses: {len(got['grasps/gripper_poses'].poses)} gripper grasps (hand ranks {valid}), "
+              f"grasps/gripper_markers ({len(grippers)} grippers); pose: x closing, z approach")
     print(f"latency prompt -> result {latency_s:.2f} s (pipeline {pipe:.2f} s: "
           + ", ".join(f"{k} {v:.2f}" for k, v in result["timings"].items() if k != "total") + ")")
     print(f"wrote {png} and {out / 'result.json'}")

@@ -1,0 +1,41 @@
+"""docs/gripper.png: the demo mug's best hand grasps with their parallel-jaw gripper grasps.
+
+    python scripts/gripper_picture.py [--out docs/gripper.png] [--seed 0] [--num 20] [--show 3]
+
+Runs the pipeline on the embedded demo cloud and draws the best-ranked grasps whose gripper grasp
+is valid (hand and gripper in one cell each).
+"""
+from __future__ import annotations
+
+import argparse
+from dataclasses import replace
+
+import numpy as np
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="docs/gripper.png")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--num", type=int, default=20)
+    ap.add_argument("--show", type=int, default=3)
+    args = ap.parse_args()
+    from t2g_core.data.examples import DEMO_PROMPT, demo_cloud
+    from t2g_core.pipeline import Text2Grasp
+    from t2g_core.viz.grasps import render_grasps
+
+    res = Text2Grasp.from_pretrained().synthesize(demo_cloud(), DEMO_PROMPT, args.num, seed=args.seed)
+    keep = np.flatnonzero(res.gripper.valid)[: args.show]
+    if not len(keep):
+        raise SystemExit(f"no valid gripper grasp among {args.num}: {list(res.gripper.status)}")
+    shown = replace(res, pose=res.pose[keep], betas=res.betas[keep], transl=res.transl[keep], fingers=res.fingers[keep],
+                    vertices=res.vertices[keep], joints=res.joints[keep],
+                    scores={k: np.asarray(v)[keep] for k, v in res.scores.items()}, gripper=res.gripper.take(keep))
+    out = render_grasps(shown, args.out, top=len(keep), gripper=True, cell=420)
+    print(f"wrote {out}: hand ranks {[int(k) + 1 for k in keep]} of {args.num}; gripper statuses "
+          f"{dict(zip(*np.unique(res.gripper.status.astype(str), return_counts=True)))}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
