@@ -35,10 +35,10 @@ class GripperConfig:
     width_margin: float = 0.005
     clearance: float = 0.01
     approach_distance: float = 0.05
-    contact_distance: float = 0.015
+    contact_distance: float = 0.02
     force_n: float = 70.0
     friction: float = 1.0
-    rotations_deg: tuple[float, ...] = (0.0, 30.0, -30.0, 60.0, -60.0, 90.0)
+    rotations_deg: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 75.0, -75.0, 90.0)
     tilts_deg: tuple[float, ...] = (0.0, 25.0, -25.0, 50.0, -50.0)
     depths: tuple[float, ...] = (0.0, 0.01, 0.02)
 
