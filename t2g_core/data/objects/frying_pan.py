@@ -3,14 +3,14 @@
 Frame: the pan stands on z = 0 with its axis on +z; the handle leaves the rim
 on the +x side, rising 5-25 degrees. Families (rim diameter; side height):
 
-- ``skillet``: flared sides with a rounded corner, 18-30 cm; 3-6 cm.
-- ``saute``: near-vertical sides with a tight corner, 18-30 cm; 5-8 cm.
+- ``skillet``: flared sides with a rounded corner, 14-30 cm; 3-6 cm.
+- ``saute``: near-vertical sides with a tight corner, 14-30 cm; 5-8 cm.
 - ``crepe``: a flat disc with a low flared rim, 18-32 cm; 1.4-2.2 cm.
 - ``wok``: a round-bottomed bowl on a small flat base, 24-32 cm; 7-10 cm.
 
 Handles: 14-24 cm long (horizontal reach beyond the rim, longer on larger
 pans), a flat bar or a round tube, optional hanging hole near the end;
-walls 3-5 mm. Small pans (16 cm) are skillets and sautes.
+walls 3-5 mm. Small pans (14 cm egg pans) are skillets and sautes.
 """
 from __future__ import annotations
 
@@ -22,11 +22,11 @@ from t2g_core.data.objects.shapes import ellipse, hollow_revolve, pan_profile, r
 from t2g_core.geometry.part_mesh import PartMesh
 
 FAMILIES = ("skillet", "saute", "crepe", "wok")
-EXTENTS = {"y": (0.16, 0.32), "x": (0.30, 0.56)}  # rim diameter; rim diameter + handle reach
+EXTENTS = {"y": (0.14, 0.32), "x": (0.28, 0.56)}  # rim diameter; rim diameter + handle reach
 # family -> ranges of (rim diameter, side height, side angle from vertical (degrees), corner radius / height)
 SHAPES = {
-    "skillet": ((0.16, 0.30), (0.03, 0.06), (10.0, 35.0), (0.3, 0.6)),
-    "saute": ((0.16, 0.30), (0.05, 0.08), (0.0, 6.0), (0.15, 0.3)),
+    "skillet": ((0.14, 0.30), (0.03, 0.06), (10.0, 35.0), (0.3, 0.6)),
+    "saute": ((0.14, 0.30), (0.05, 0.08), (0.0, 6.0), (0.15, 0.3)),
     "crepe": ((0.18, 0.32), (0.014, 0.022), (30.0, 50.0), (0.4, 0.6)),
     "wok": ((0.24, 0.32), (0.07, 0.10), (15.0, 25.0), (1.2, 1.35)),
 }

@@ -2,8 +2,8 @@
 
 Frame: handle butt at z = 0, head at the top; the head's striking face points
 to +x and its claw, peen or second face to -x. Families (overall length):
-``claw`` (a curved, slotted claw, 26-40 cm), ``ball_peen`` (a ball on a neck,
-22-38 cm), ``club`` (a heavy two-faced lump head, 3-4.5 cm high, 20-30 cm)
+``claw`` (a curved, slotted claw, 26-42 cm), ``ball_peen`` (a ball on a neck,
+22-38 cm), ``club`` (a heavy two-faced lump head, 3-4.5 cm high, 18-30 cm)
 and ``mallet`` (a cylindrical wood or rubber head 4.5-8 cm across, 22-36 cm).
 Heads 9-15 cm long; steel heads 2.2-3.2 cm high. Handles are straight ovals
 or flare into a swelled grip at the butt.
@@ -18,8 +18,8 @@ from t2g_core.data.objects.shapes import arc_path, extrude_xz, pchip, revolve, r
 from t2g_core.geometry.part_mesh import PartMesh
 
 FAMILIES = ("claw", "ball_peen", "club", "mallet")
-EXTENTS = {"z": (0.20, 0.40)}  # overall length
-LENGTHS = {"claw": (0.26, 0.40), "ball_peen": (0.22, 0.38), "club": (0.20, 0.30), "mallet": (0.22, 0.36)}
+EXTENTS = {"z": (0.18, 0.42)}  # overall length
+LENGTHS = {"claw": (0.26, 0.42), "ball_peen": (0.22, 0.38), "club": (0.18, 0.30), "mallet": (0.22, 0.36)}
 
 
 def along_x(solid_along_z: Manifold, x0: float, z: float, sign: float) -> Manifold:

@@ -4,8 +4,8 @@ Frame: the bowl rests on z = 0 with its opening up and its axis on +z; the
 handle leaves the rim on the +x side and climbs, leaning outward, to the top.
 Families (overall height; bowl diameter x depth):
 
-- ``soup``: a deep round bowl, a flat strip handle leaning 5-20 degrees, 25-34 cm; 7-10 x 3.5-5.5 cm.
-- ``sauce``: a small round bowl, a slimmer strip, 18-25 cm; 4.5-6.5 x 2-3.5 cm.
+- ``soup``: a deep round bowl, a flat strip handle leaning 5-20 degrees, 25-38 cm; 7-10 x 3.5-5.5 cm.
+- ``sauce``: a small round bowl, a slimmer strip, 15-25 cm; 4.5-6.5 x 2-3.5 cm.
 - ``hooked``: a soup bowl and a strip that curls over into a hanging hook at its end, 25-34 cm.
 - ``dipper``: a straight-sided cylindrical cup on a near-vertical round rod, 22-30 cm; 7-10 x 5-8 cm.
 
@@ -22,11 +22,11 @@ from t2g_core.data.objects.shapes import ellipse, hollow_revolve, pan_profile, r
 from t2g_core.geometry.part_mesh import PartMesh
 
 FAMILIES = ("soup", "sauce", "hooked", "dipper")
-EXTENTS = {"z": (0.18, 0.34)}  # overall height
+EXTENTS = {"z": (0.15, 0.38)}  # overall height
 # family -> ranges of (overall height, bowl radius, bowl depth, handle lean (degrees)), metres
 SIZES = {
-    "soup": ((0.25, 0.34), (0.035, 0.05), (0.035, 0.055), (5.0, 20.0)),
-    "sauce": ((0.18, 0.25), (0.0225, 0.0325), (0.02, 0.035), (5.0, 20.0)),
+    "soup": ((0.25, 0.38), (0.035, 0.05), (0.035, 0.055), (5.0, 20.0)),
+    "sauce": ((0.15, 0.25), (0.0225, 0.0325), (0.02, 0.035), (5.0, 20.0)),
     "hooked": ((0.25, 0.34), (0.035, 0.05), (0.035, 0.055), (5.0, 15.0)),
     "dipper": ((0.22, 0.30), (0.035, 0.05), (0.05, 0.08), (0.0, 8.0)),
 }

@@ -4,9 +4,9 @@ Frame: loops at the bottom (z = 0), blade tips at the top (+z); the scissors
 lie in the x-z plane, opened by a few degrees, thickness along y; the pivot
 is on the z axis. Families: ``office`` (two round loops, pointed tips,
 15-21 cm), ``offset`` (a round thumb loop and a long finger loop, 16-23 cm),
-``shears`` (long blades and a loop for three fingers, 5-7 cm long, 20-26 cm)
+``shears`` (long blades and a loop for three fingers, 5-7 cm long, 20-28 cm)
 and ``blunt`` (children's and nail scissors: short, two round loops, rounded
-tips, 12-14.5 cm). Blades 2-2.8 mm thick, loops 4-7 mm thick; every loop
+tips, 10-14.5 cm). Blades 2-2.8 mm thick, loops 4-7 mm thick; every loop
 opening is >= 2 cm across. "blades" is both blades and the pivot; "handles"
 both loops and their shanks.
 """
@@ -20,13 +20,13 @@ from t2g_core.data.objects.shapes import ccw, ellipse, extrude_xz
 from t2g_core.geometry.part_mesh import PartMesh
 
 FAMILIES = ("office", "offset", "shears", "blunt")
-EXTENTS = {"z": (0.12, 0.26)}  # overall length
+EXTENTS = {"z": (0.10, 0.28)}  # overall length
 # family -> (overall length (m), the two loops: "thumb", "finger" (two) or "hand" (three fingers), pointed tips)
 DESIGNS = {
     "office": ((0.15, 0.21), ("thumb", "thumb"), True),
     "offset": ((0.16, 0.23), ("thumb", "finger"), True),
-    "shears": ((0.20, 0.26), ("thumb", "hand"), True),
-    "blunt": ((0.12, 0.145), ("thumb", "thumb"), False),
+    "shears": ((0.20, 0.28), ("thumb", "hand"), True),
+    "blunt": ((0.10, 0.145), ("thumb", "thumb"), False),
 }
 # loop -> ranges of the opening's half-width and half-height (m)
 LOOPS = {"thumb": ((0.010, 0.013), (0.010, 0.013)), "finger": ((0.011, 0.015), (0.014, 0.022)),

@@ -3,11 +3,11 @@
 Frame: handle end at z = 0, head at the top (+z); the head is a plate facing
 +-y. Families (overall length; head width x length; plate thickness):
 
-- ``turner``: a slotted plate tilted 8-25 degrees about x, 25-33 cm; 5.5-9.5 x 7-11 cm; 2.5-4 mm.
+- ``turner``: a slotted plate tilted 8-25 degrees about x, 25-38 cm; 5.5-9.5 x 7-11 cm; 2.5-4 mm.
 - ``fish``: a long, slanted, thin-slotted plate tilted 8-18 degrees, 28-35 cm; 6-7.5 x 12-15 cm; 2.5-3 mm.
-- ``scraper``: a straight, rounded, unslotted plate in line with the handle, 20-28 cm; 4.5-6.5 x 6-9 cm; 4-6 mm.
+- ``scraper``: a straight, rounded, unslotted plate in line with the handle, 16-28 cm; 4.5-6.5 x 6-9 cm; 4-6 mm.
 - ``offset``: a long narrow blade parallel to the handle, stepped 1.5-2.5 cm towards +y by the
-  neck (icing spatulas), 22-36 cm; 2.5-4 x 10-18 cm; 2.5-3 mm.
+  neck (icing spatulas), 18-36 cm; 2.5-4 x 10-18 cm; 2.5-3 mm.
 
 Tilted and stepped heads lean towards +y. Handles are 8-15 cm long
 (including the neck that joins the head), flat bars or ovals.
@@ -22,13 +22,13 @@ from t2g_core.data.objects.shapes import ccw, ellipse, extrude_xz, rounded_rect,
 from t2g_core.geometry.part_mesh import PartMesh
 
 FAMILIES = ("turner", "fish", "scraper", "offset")
-EXTENTS = {"z": (0.20, 0.36)}  # overall length
+EXTENTS = {"z": (0.16, 0.38)}  # overall length
 # family -> ranges of (overall length, head width, head length, thickness, tilt (degrees), slots, handle length)
 DESIGNS = {
-    "turner": ((0.25, 0.33), (0.055, 0.095), (0.07, 0.11), (0.0025, 0.004), (8.0, 25.0), (0, 5), (0.10, 0.14)),
+    "turner": ((0.25, 0.38), (0.055, 0.095), (0.07, 0.11), (0.0025, 0.004), (8.0, 25.0), (0, 5), (0.10, 0.14)),
     "fish": ((0.28, 0.35), (0.06, 0.075), (0.12, 0.15), (0.0025, 0.003), (8.0, 18.0), (3, 6), (0.10, 0.13)),
-    "scraper": ((0.20, 0.28), (0.045, 0.065), (0.06, 0.09), (0.004, 0.006), (0.0, 0.0), (0, 1), (0.10, 0.15)),
-    "offset": ((0.22, 0.36), (0.025, 0.04), (0.10, 0.18), (0.0025, 0.003), (0.0, 0.0), (0, 1), (0.10, 0.14)),
+    "scraper": ((0.16, 0.28), (0.045, 0.065), (0.06, 0.09), (0.004, 0.006), (0.0, 0.0), (0, 1), (0.10, 0.15)),
+    "offset": ((0.18, 0.36), (0.025, 0.04), (0.10, 0.18), (0.0025, 0.003), (0.0, 0.0), (0, 1), (0.10, 0.14)),
 }
 
 
