@@ -103,7 +103,8 @@ class GraspSet:
                 grasp["gripper"] = {
                     "valid": bool(self.gripper.valid[g]), "status": str(self.gripper.status[g]),
                     "width": json_value(float(self.gripper.widths[g])),
-                    "pose": {"position": _floats(g_pos[g]), "orientation_xyzw": _floats(g_quat[g])},
+                    "pose": {"position": _floats(g_pos[g]), "orientation_xyzw": _floats(g_quat[g])}
+                    if np.isfinite(self.gripper.poses[g]).all() else None,
                 }
         return {
             "prompt": self.prompt, "part": self.part, "category": self.category, "hand": self.hand,

@@ -36,7 +36,7 @@ def test_result_json_has_a_gripper_entry_per_grasp(header):
     np.testing.assert_allclose(entries[2]["pose"]["position"], gs.gripper.poses[2, :3, 3])
     quat = Rotation.from_quat(entries[2]["pose"]["orientation_xyzw"])
     np.testing.assert_allclose(quat.as_matrix(), gs.gripper.poses[2, :3, :3], atol=1e-9)
-    assert entries[3]["pose"]["position"] == [None, None, None]  # no pose: null, not NaN
+    assert entries[3]["pose"] is None  # no contact pair: no pose (null, never NaN)
 
 
 def test_result_json_without_gripper_grasps_has_no_entry(grasps, header):
