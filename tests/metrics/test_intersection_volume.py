@@ -35,7 +35,8 @@ def test_sphere_in_box_matches_spherical_cap(box, sphere, depth):
 
 def test_default_pitch_orders_grasps_and_reuses_cache(box, sphere):
     obj, _ = box
-    hands = np.stack([sphere.vertices + [0, 0, 0.04 + 0.01], sphere.vertices + [0, 0, 0.03], sphere.vertices])
+    # OFFSET: a voxel centre exactly on a hand vertex would make the ray-parity test ambiguous.
+    hands = np.stack([sphere.vertices + [0, 0, 0.04 + 0.01], sphere.vertices + [0, 0, 0.03], sphere.vertices]) + OFFSET
     with ObjectCache() as cache:
         siv = solid_intersection_volume_cm3(hands, sphere.faces, obj, cache=cache)
         voxels = cache.voxels(obj, 0.005)
