@@ -52,7 +52,7 @@ def handle_section(rng: np.random.Generator, loop: str, pivot_to_loop: float, bo
     top = (centre[0] + 0.3 * a_out, centre[1] + 0.8 * b_out)
     shank = (CrossSection.circle(0.5 * shank_w, 24).translate((0.0, -0.6 * boss_r))
              + CrossSection.circle(0.65 * shank_w, 24).translate(top)).hull()
-    return ellipse(a_out, b_out, 72).translate(centre) + shank - ellipse(a_in, b_in, 72).translate(centre)
+    return ellipse(a_out, b_out, 96).translate(centre) + shank - ellipse(a_in, b_in, 96).translate(centre)
 
 
 def generate(rng: np.random.Generator, family: str) -> PartMesh:
