@@ -21,6 +21,7 @@ import fcntl
 import hashlib
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -325,3 +326,16 @@ def test_launch_file_parses_and_names_installed_entry_points() -> None:
         kwargs = {k.arg: k.value for k in node.keywords}
         assert isinstance(kwargs["package"], ast.Name) and kwargs["package"].id == "PACKAGE"
         assert isinstance(kwargs["executable"], ast.Name) and kwargs["executable"].id in exe_names
+
+
+def test_package_metadata_has_one_source() -> None:
+    # colcon-ros reads setup.cfg itself only while setup.py is a bare setup() call;
+    # a [project] table would be a second copy that pip reads instead.
+    assert not re.search(r"^\[project", (REPO / "pyproject.toml").read_text(), re.M)
+    calls = [n for n in ast.walk(ast.parse((REPO / "setup.py").read_text()))
+             if isinstance(n, ast.Call)]
+    assert [(c.func.id, c.args, c.keywords) for c in calls] == [("setup", [], [])]
+    manifest = ET.parse(REPO / "package.xml").getroot()
+    metadata = setup_cfg()["metadata"]
+    assert (manifest.findtext("name"), manifest.findtext("version")) == (metadata["name"],
+                                                                         metadata["version"])
