@@ -1,7 +1,8 @@
 """PointNet++ (Qi et al., NeurIPS 2017) in plain PyTorch: no compiled extension.
 
-Sampling, grouping and interpolation are batched tensor ops; the only Python
-loop is over the centroids of farthest point sampling (batched over B).
+Sampling, grouping and interpolation are batched tensor ops; the Python
+loops are over the centroids of farthest point sampling (batched over B) and
+over index chunks of the ball query (batched over every centre).
 Coordinates are metres in whatever frame the caller uses (the models feed
 clouds centred at their centroid).
 """
@@ -9,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 from torch import nn
 
@@ -36,11 +38,16 @@ def farthest_point_sample(xyz: torch.Tensor, m: int) -> torch.Tensor:
     """Indices of ``m`` farthest-point samples per batch, starting at point 0.
 
     xyz: (B, N, 3) -> (B, m) long. Deterministic; callers that want a random
-    start shuffle the points first (the datasets do).
+    start shuffle the points first (the datasets do). Squared distances are
+    summed per axis in x, y, z order in the input dtype, so the CPU (NumPy) and
+    device (torch) loops pick the same points.
     """
     b, n, _ = xyz.shape
     if m > n:
         raise ValueError(f"cannot sample {m} centroids from {n} points")
+    if xyz.device.type == "cpu":
+        # NumPy's per-call overhead is a fraction of torch's on (B, N) arrays: the loop is m calls long.
+        return torch.from_numpy(_fps_numpy(xyz.detach().numpy(), m))
     coords = xyz.permute(2, 0, 1)  # (3, B, N): per-axis planes are much faster than a last dim of 3
     idx = torch.zeros(b, m, dtype=torch.long, device=xyz.device)
     nearest = torch.full((b, n), float("inf"), device=xyz.device, dtype=xyz.dtype)
@@ -55,25 +62,83 @@ def farthest_point_sample(xyz: torch.Tensor, m: int) -> torch.Tensor:
     return idx
 
 
+def _fps_numpy(xyz: np.ndarray, m: int) -> np.ndarray:
+    """``farthest_point_sample`` on a (B, N, 3) array -> (B, m) int64, with preallocated buffers."""
+    b, n, _ = xyz.shape
+    coords = np.ascontiguousarray(xyz.transpose(2, 0, 1).reshape(3, b * n))
+    idx = np.zeros((b, m), dtype=np.int64)
+    nearest = np.full((b, n), np.inf, dtype=xyz.dtype)
+    d, t = np.empty_like(nearest), np.empty_like(nearest)
+    base = np.arange(b) * n
+    far = np.zeros(b, dtype=np.int64)
+    for i in range(m):
+        idx[:, i] = far
+        centre = coords[:, base + far]  # (3, B)
+        np.subtract(coords[0].reshape(b, n), centre[0, :, None], out=d)
+        np.multiply(d, d, out=d)
+        for axis in (1, 2):
+            np.subtract(coords[axis].reshape(b, n), centre[axis, :, None], out=t)
+            np.multiply(t, t, out=t)
+            d += t
+        np.minimum(nearest, d, out=nearest)
+        far = nearest.argmax(-1)
+    return idx
+
+
+def _axis_sq_dist(planes: torch.Tensor, centres: torch.Tensor) -> torch.Tensor:
+    """Squared distances summed per axis in x, y, z order (elementwise, so any chunk of the points
+    gives the same values): planes (3, *S, C) point coordinates, centres (*S', 3) broadcastable
+    against them -> (*S, C)."""
+    d = planes[0] - centres[..., 0:1]
+    d.square_()
+    for a in (1, 2):
+        d += (planes[a] - centres[..., a : a + 1]).square_()
+    return d
+
+
 @torch.no_grad()
-def ball_query(xyz: torch.Tensor, centres: torch.Tensor, radius: float, k: int) -> torch.Tensor:
+def ball_query(xyz: torch.Tensor, centres: torch.Tensor, radius: float, k: int, chunk: int = 256) -> torch.Tensor:
     """Up to ``k`` neighbours of each centre within ``radius`` (metres).
 
     PointNet++ semantics: the first ``k`` points in index order that lie
     within the ball, padded by repeating the first one found. A centre with
     no point in its ball gets its nearest point (so grouping never reads
     garbage). xyz: (B, N, 3), centres: (B, M, 3) -> (B, M, k) long.
+
+    The points are scanned ``chunk`` indices at a time and a ball stops being
+    searched once it holds ``k`` points, so a dense cloud costs about k / (its
+    share in the ball) points per centre instead of N.
     """
-    n = xyz.shape[1]
-    dist = torch.cdist(centres, xyz)  # (B, M, N)
-    key = torch.where(dist < radius, torch.arange(n, device=xyz.device), n)
-    k_eff = min(k, n)
-    idx = key.topk(k_eff, dim=-1, largest=False, sorted=True).values  # smallest indices first
-    first = torch.where(idx[..., :1] < n, idx[..., :1], dist.argmin(-1, keepdim=True))
-    idx = torch.where(idx < n, idx, first)
-    if k_eff < k:
-        idx = torch.cat([idx, first.expand(-1, -1, k - k_eff)], dim=-1)
-    return idx
+    b, n, _ = xyz.shape
+    m = centres.shape[1]
+    dev = xyz.device
+    r2 = radius * radius
+    planes = xyz.permute(2, 0, 1)  # (3, B, N)
+    flat = centres.reshape(b * m, 3)
+    row_batch = torch.arange(b, device=dev).repeat_interleave(m)
+    out = torch.full((b * m, k), n, dtype=torch.long, device=dev)
+    count = torch.zeros(b * m, dtype=torch.long, device=dev)
+    pending = None  # None: every ball (first chunk, broadcast over the batch without gathering)
+    for start in range(0, n, chunk):
+        part = planes[:, :, start : start + chunk]  # (3, B, C)
+        if pending is None:
+            inside = (_axis_sq_dist(part.unsqueeze(2), centres) < r2).view(b * m, -1)
+            rows, before = torch.arange(b * m, device=dev), 0
+        else:
+            inside = _axis_sq_dist(part[:, row_batch[pending]], flat[pending]) < r2
+            rows, before = pending, count[pending, None]
+        rank = inside.cumsum(-1) + before  # 1-based rank of each point in its ball
+        r, j = (inside & (rank <= k)).nonzero(as_tuple=True)
+        out[rows[r], rank[r, j] - 1] = j + start
+        count[rows] = rank[:, -1]
+        pending = (count < k).nonzero().squeeze(1)
+        if len(pending) == 0:
+            break
+    first = out[:, :1]
+    empty = (first[:, 0] == n).nonzero().squeeze(1)
+    if len(empty):
+        first[empty, 0] = _axis_sq_dist(planes[:, row_batch[empty]], flat[empty]).argmin(-1)
+    return torch.where(out < n, out, first).view(b, m, k)
 
 
 def grouped_first_layer(
@@ -136,7 +201,7 @@ class SetAbstraction(nn.Module):
         rest: list[nn.Module] = []
         for a, b in zip(widths[:-1], widths[1:]):
             rest += [nn.ReLU(inplace=True), nn.Linear(a, b)]
-        self.rest = nn.Sequential(*rest, nn.ReLU(inplace=True))
+        self.rest = nn.Sequential(*rest)  # the last ReLU follows the max-pool
         self.norm = nn.LayerNorm(widths[-1])
 
     def forward(self, xyz: torch.Tensor, feats: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor]:
@@ -144,7 +209,8 @@ class SetAbstraction(nn.Module):
         centres = gather_points(xyz, farthest_point_sample(xyz, self.num_centroids))
         idx = ball_query(xyz, centres, self.radius, self.k)
         h = self.rest(grouped_first_layer(self.first, xyz, feats, centres, idx, self.radius))  # (B, M, k, C')
-        return centres, self.norm(h.amax(dim=2))
+        # max_k ReLU(h) == ReLU(max_k h), with the same gradient: the last ReLU runs on M rows, not M*k.
+        return centres, self.norm(torch.relu(h.amax(dim=2)))
 
 
 class FeaturePropagation(nn.Module):

@@ -70,3 +70,86 @@ def test_encoder_and_propagation_shapes_with_normals():
     assert per_point.shape == (2, 100, cfg.fp_widths[-1])
     (per_point.sum() + lv.feats2.sum()).backward()
     assert all(p.grad is not None for p in net.parameters())
+
+
+# The textbook forms the fast sampling and grouping must equal: one torch step per centroid over
+# every point, and the ball's first k indices taken from all N distances at once.
+def _reference_fps(xyz, m):
+    b, n, _ = xyz.shape
+    idx = torch.zeros(b, m, dtype=torch.long)
+    nearest = torch.full((b, n), float("inf"), dtype=xyz.dtype)
+    far = torch.zeros(b, 1, dtype=torch.long)
+    for i in range(m):
+        idx[:, i : i + 1] = far
+        d = torch.zeros_like(nearest)
+        for axis in xyz.permute(2, 0, 1):
+            d += (axis - axis.gather(1, far)) ** 2
+        nearest = torch.minimum(nearest, d)
+        far = nearest.argmax(-1, keepdim=True)
+    return idx
+
+
+def _reference_ball_query(xyz, centres, radius, k):
+    n = xyz.shape[1]
+    d2 = ((centres.unsqueeze(2) - xyz.unsqueeze(1)) ** 2).sum(-1)
+    key = torch.where(d2 < radius * radius, torch.arange(n), n)
+    idx = key.sort(dim=-1).values[..., :k]
+    if idx.shape[-1] < k:
+        idx = torch.cat([idx, torch.full((*idx.shape[:-1], k - idx.shape[-1]), n)], -1)
+    first = torch.where(idx[..., :1] < n, idx[..., :1], d2.argmin(-1, keepdim=True))
+    return torch.where(idx < n, idx, first)
+
+
+def _object_like_clouds(seed, b=4, n=2048):
+    """Shuffled samples of a mug-sized cylinder with a thin rod (a handle) and a few stray points."""
+    g = torch.Generator().manual_seed(seed)
+    t = torch.rand(b, n, generator=g) * 6.2832
+    z = torch.rand(b, n, generator=g) * 0.1
+    body = torch.stack([0.04 * t.cos(), 0.04 * t.sin(), z], -1)
+    rod = torch.stack([0.06 + 0.02 * torch.rand(b, n, generator=g), torch.zeros(b, n), z], -1)
+    pts = torch.where((torch.rand(b, n, 1, generator=g) < 0.15), rod, body)
+    pts[:, :3] += 0.5  # isolated points: balls that hold fewer than k
+    return pts[:, torch.randperm(n, generator=g)]
+
+
+def test_fps_equals_the_per_step_reference_on_object_clouds():
+    for seed in range(3):
+        pts = _object_like_clouds(seed)
+        idx = farthest_point_sample(pts, 256)
+        assert torch.equal(idx, _reference_fps(pts, 256))
+        coarse = gather_points(pts, idx)
+        assert torch.equal(farthest_point_sample(coarse, 64), _reference_fps(coarse, 64))
+    dup = torch.cat([pts[:, :100]] * 3, 1)  # exact ties
+    assert torch.equal(farthest_point_sample(dup, 120), _reference_fps(dup, 120))
+
+
+def test_ball_query_equals_the_all_points_reference():
+    for seed in range(3):
+        pts = _object_like_clouds(seed)
+        centres = gather_points(pts, farthest_point_sample(pts, 256))
+        for radius, k, chunk in ((0.04, 16, 256), (0.08, 16, 100), (0.01, 32, 256), (0.002, 4, 512)):
+            got = ball_query(pts, centres, radius, k, chunk=chunk)
+            assert torch.equal(got, _reference_ball_query(pts, centres, radius, k)), (seed, radius, k)
+    # Centres off the cloud (empty balls), k above N, one chunk per point.
+    pts, far = torch.rand(2, 7, 3), torch.rand(2, 3, 3) + 2.0
+    assert torch.equal(ball_query(pts, far, 0.1, 4, chunk=1), _reference_ball_query(pts, far, 0.1, 4))
+    assert torch.equal(ball_query(pts, pts, 0.7, 10, chunk=2), _reference_ball_query(pts, pts, 0.7, 10))
+
+
+def test_set_abstraction_pools_before_its_last_relu_with_the_same_values_and_gradients():
+    from t2g_core.models.pointnet2 import SetAbstraction
+
+    torch.manual_seed(3)
+    sa = SetAbstraction(32, 0.05, 8, 3, (16, 32, 24))
+    pts = _object_like_clouds(4, b=2, n=300)
+    nrm = torch.nn.functional.normalize(torch.randn(2, 300, 3), dim=-1).requires_grad_()
+    centres, out = sa(pts, nrm)
+    idx = ball_query(pts, centres, sa.radius, sa.k)
+    grouped = torch.relu(sa.rest(grouped_first_layer(sa.first, pts, nrm, centres, idx, sa.radius)))
+    ref = sa.norm(grouped.amax(dim=2))  # the textbook order: ReLU on every neighbour, then the max
+    torch.testing.assert_close(out, ref, rtol=0, atol=0)
+    w = torch.randn_like(out)
+    g_out = torch.autograd.grad((out * w).sum(), [nrm, *sa.parameters()])
+    g_ref = torch.autograd.grad((ref * w).sum(), [nrm, *sa.parameters()])
+    for a, b in zip(g_out, g_ref):
+        torch.testing.assert_close(a, b, rtol=1e-6, atol=1e-7)
