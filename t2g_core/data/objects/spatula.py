@@ -59,7 +59,7 @@ def generate(rng: np.random.Generator, family: str) -> PartMesh:
     lengths, widths, head_lens, thicks, tilts, slots, handles = DESIGNS[family]
     total = rng.uniform(lengths[0] + 0.004, lengths[1])  # rounded tip corners end up to 4 mm lower
     tilt = np.radians(rng.uniform(*tilts))
-    head_len, head_w, thick = rng.uniform(*head_lens), rng.uniform(*widths), rng.uniform(*thicks)
+    head_len, head_w, thick = min(rng.uniform(*head_lens), 0.45 * total), rng.uniform(*widths), rng.uniform(*thicks)
     longest = min(handles[1], total - head_len * np.cos(tilt) - 0.025)
     handle_len = rng.uniform(min(handles[0], longest - 0.005), longest)
     # Height the neck climbs (>= 2 cm): the plate's top corner then lands on ``total``.
