@@ -2,14 +2,12 @@
 
     python scripts/gripper_picture.py [--out docs/gripper.png] [--seed 0] [--num 20] [--show 3]
 
-Runs the pipeline on the embedded demo cloud and draws the best-ranked grasps whose gripper grasp
-is valid (hand and gripper in one cell each).
+Runs the pipeline on the embedded demo cloud and draws the ``--show`` best-ranked hand grasps with
+their gripper grasps (a cell names the reason where a hand grasp gives no valid gripper grasp).
 """
 from __future__ import annotations
 
 import argparse
-from dataclasses import replace
-
 import numpy as np
 
 
@@ -25,14 +23,8 @@ def main() -> int:
     from t2g_core.viz.grasps import render_grasps
 
     res = Text2Grasp.from_pretrained().synthesize(demo_cloud(), DEMO_PROMPT, args.num, seed=args.seed)
-    keep = np.flatnonzero(res.gripper.valid)[: args.show]
-    if not len(keep):
-        raise SystemExit(f"no valid gripper grasp among {args.num}: {list(res.gripper.status)}")
-    shown = replace(res, pose=res.pose[keep], betas=res.betas[keep], transl=res.transl[keep], fingers=res.fingers[keep],
-                    vertices=res.vertices[keep], joints=res.joints[keep],
-                    scores={k: np.asarray(v)[keep] for k, v in res.scores.items()}, gripper=res.gripper.take(keep))
-    out = render_grasps(shown, args.out, top=len(keep), gripper=True, cell=420)
-    print(f"wrote {out}: hand ranks {[int(k) + 1 for k in keep]} of {args.num}; gripper statuses "
+    out = render_grasps(res, args.out, top=args.show, gripper=True, cell=420)
+    print(f"wrote {out}; gripper statuses of the {args.num} grasps "
           f"{dict(zip(*np.unique(res.gripper.status.astype(str), return_counts=True)))}")
     return 0
 

@@ -48,9 +48,16 @@ def collision_free(poses: np.ndarray, widths: np.ndarray, points: np.ndarray, fi
     """(G,) bool: no cloud point (N, 3) m, and no part of the object ``field`` when given, lies in
     the gripper's swept volume (``gripper_boxes``) at grasp frames (G, 4, 4) with widths (G,) m."""
     poses = np.asarray(poses, dtype=np.float64)
+    local = to_grasp_frame(poses, points, np.float32)  # mm-level: float32 halves the traffic
+    return collision_free_local(local, poses, widths, field, config)
+
+
+def collision_free_local(local: np.ndarray, poses: np.ndarray, widths: np.ndarray, field: ObjectField | None = None,
+                         config: GripperConfig = GripperConfig()) -> np.ndarray:
+    """``collision_free`` with the cloud already in each grasp frame: local (G, N, 3) m."""
+    poses = np.asarray(poses, dtype=np.float64)
     boxes = gripper_boxes(widths, config)
     rot, origin = poses[:, :3, :3], poses[:, :3, 3]
-    local = to_grasp_frame(poses, points).astype(np.float32)  # mm-level: float32 halves the traffic
     free = np.ones(len(poses), dtype=bool)
     for b in range(boxes.shape[1]):  # three boxes, each tested over every grasp and point at once
         lo, hi = boxes[:, None, b, 0].astype(np.float32), boxes[:, None, b, 1].astype(np.float32)

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from t2g_core.gripper.collision import collision_free
+from t2g_core.gripper.collision import collision_free_local
 from t2g_core.gripper.config import GripperConfig
 from t2g_core.gripper.frames import frames, to_grasp_frame
 from t2g_core.gripper.grasps import GripperGrasps
@@ -151,22 +151,28 @@ def jaw_span(poses: np.ndarray, lower: np.ndarray, upper: np.ndarray, points: np
     every piece that reaches it (widened by ``SPAN_GAP_M``), so the jaws close on the piece the
     hand holds and not on a part beyond a gap.
     """
-    local = to_grasp_frame(poses, points)
-    lo = np.asarray(lower, dtype=np.float64)[:, None]
-    hi = np.asarray(upper, dtype=np.float64)[:, None]
-    line = (np.abs(local[..., 1]) <= SPAN_BAND_M) & (np.abs(local[..., 2]) <= SPAN_BAND_M)
-    xs = np.sort(np.where(line, local[..., 0], np.inf), axis=1)             # (G, N), inf off the line
-    with np.errstate(invalid="ignore"):  # inf - inf past the line: NaN, not a gap
-        gap = np.diff(xs, axis=1, prepend=-np.inf) > SPAN_GAP_M             # a piece starts here
-    n = xs.shape[1]
-    idx = np.broadcast_to(np.arange(n), xs.shape)
-    first = np.maximum.accumulate(np.where(gap, idx, 0), axis=1)            # start of each point's piece
-    starts_after = np.concatenate([np.where(gap, idx, n)[:, 1:], np.full((len(xs), 1), n)], axis=1)
-    last = np.minimum.accumulate(starts_after[:, ::-1], axis=1)[:, ::-1] - 1  # end of each point's piece
-    piece_lo, piece_hi = np.take_along_axis(xs, first, 1), np.take_along_axis(xs, last, 1)
-    keep = np.isfinite(xs) & (piece_lo <= hi + SPAN_GAP_M) & (piece_hi >= lo - SPAN_GAP_M)
-    return (np.minimum(np.where(keep, xs, np.inf).min(1), lo[:, 0]),
-            np.maximum(np.where(keep, xs, -np.inf).max(1), hi[:, 0]))
+    return _span(to_grasp_frame(poses, points), np.asarray(lower, dtype=np.float64),
+                 np.asarray(upper, dtype=np.float64))
+
+
+def _span(local: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``jaw_span`` on points already in the grasp frames, local (G, N, 3)."""
+    g, n = np.nonzero((np.abs(local[..., 1]) <= SPAN_BAND_M) & (np.abs(local[..., 2]) <= SPAN_BAND_M))
+    lower, upper = lo.copy(), hi.copy()
+    if not len(g):
+        return lower, upper
+    x = local[g, n, 0].astype(np.float64)
+    order = np.lexsort((x, g))                      # by grasp, then along x: few points per grasp
+    g, x = g[order], x[order]
+    new = np.ones(len(x), dtype=bool)
+    new[1:] = (g[1:] != g[:-1]) | (np.diff(x) > SPAN_GAP_M)
+    starts = np.flatnonzero(new)                    # one piece per start
+    piece_g, piece_lo = g[starts], x[starts]
+    piece_hi = np.maximum.reduceat(x, starts)
+    keep = (piece_lo <= hi[piece_g] + SPAN_GAP_M) & (piece_hi >= lo[piece_g] - SPAN_GAP_M)
+    np.minimum.at(lower, piece_g[keep], piece_lo[keep])
+    np.maximum.at(upper, piece_g[keep], piece_hi[keep])
+    return lower, upper
 
 
 def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray, point_labels: np.ndarray,
@@ -243,15 +249,19 @@ def _try_candidates(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels
     flat = cand.reshape(-1, 4, 4).copy()
     rel = np.repeat(pairs, c, axis=0) - flat[:, None, :3, 3]
     ends = (rel * flat[:, None, :3, 0]).sum(-1)                                  # (M*C, 2) along x
-    lo, hi = jaw_span(flat, np.minimum(ends.min(1), 0.0), np.maximum(ends.max(1), 0.0), pts)
-    flat[:, :3, 3] += 0.5 * (lo + hi)[:, None] * flat[:, :3, 0]
+    local = to_grasp_frame(flat, pts, np.float32)  # mm-level: float32 will do
+    lo, hi = _span(local, np.minimum(ends.min(1), 0.0), np.maximum(ends.max(1), 0.0))
+    shift = 0.5 * (lo + hi)
+    flat[:, :3, 3] += shift[:, None] * flat[:, :3, 0]
     width = hi - lo + config.width_margin
     fits = width <= config.max_width
     part_ok = labels[tree.query(flat[:, :3, 3], workers=-1)[1]] == target
     free = np.zeros(len(flat), dtype=bool)
     test = fits & part_ok
     if test.any():
-        free[test] = collision_free(flat[test], width[test], pts, field, config)
+        local = local[test]
+        local[..., 0] -= shift[test, None].astype(np.float32)                  # the frames moved along x
+        free[test] = collision_free_local(local, flat[test], width[test], field, config)
     code = np.select([~fits, ~part_ok, ~free], [2, 3, 4], 5)
     return (flat.reshape(m, c, 4, 4), width.reshape(m, c), code.reshape(m, c), part_ok.reshape(m, c))
 

@@ -12,9 +12,9 @@ def frames(x: np.ndarray, y: np.ndarray, z: np.ndarray, origin: np.ndarray) -> n
     return poses
 
 
-def to_grasp_frame(poses: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """(G, N, 3): cloud points (N, 3) m expressed in each grasp frame of poses (G, 4, 4)."""
+def to_grasp_frame(poses: np.ndarray, points: np.ndarray, dtype: type = np.float64) -> np.ndarray:
+    """(G, N, 3) of ``dtype``: cloud points (N, 3) m expressed in each grasp frame of poses (G, 4, 4)."""
     poses = np.asarray(poses, dtype=np.float64)
     rot = poses[:, :3, :3]
-    shift = np.matmul(poses[:, None, :3, 3], rot)                       # (G, 1, 3)
-    return np.matmul(np.asarray(points, dtype=np.float64)[None], rot) - shift
+    shift = np.matmul(poses[:, None, :3, 3], rot).astype(dtype)         # (G, 1, 3)
+    return np.matmul(np.asarray(points, dtype=dtype)[None], rot.astype(dtype)) - shift

@@ -52,7 +52,8 @@ def render_grasps(gs: GraspSet, out_path: str | Path, *, top: int = 4, cell: int
         if gripper and gs.gripper is not None:
             meshes += _grippers(gs, r)
             grip = gs.gripper
-            title += (f", jaws {100 * float(grip.widths[r]):.1f} cm" if grip.valid[r] else f", jaws: {grip.status[r]}")
+            jaws = f"jaws {100 * float(grip.widths[r]):.1f} cm" if grip.valid[r] else f"jaws: {grip.status[r]}"
+            title = f"#{r + 1}: hand on {sc['contact_part'][r]}, {jaws}" if "contact_part" in sc else f"#{r + 1}: {jaws}"
         cells.append(Scene(meshes=meshes, points=cloud, title=title))
     legend = ", ".join(f"{name} = {palette.colour_name(i)}" for i, name in enumerate(gs.point_part_names))
     title = f"{gs.prompt!r} -> {gs.part} of the {gs.category or 'object'}   ({legend})"
