@@ -83,13 +83,14 @@ def palm_vertex_ids(vertices: np.ndarray, normals: np.ndarray, weights: np.ndarr
 
 
 def palmar_vertex_mask(vertices: np.ndarray, normals: np.ndarray, weights: np.ndarray, rest_joints: np.ndarray,
-                       frames: np.ndarray, tip_ids: np.ndarray, *, min_facing: float = -0.3) -> np.ndarray:
+                       frames: np.ndarray, tip_ids: np.ndarray, *, min_facing: float = -0.5) -> np.ndarray:
     """(V,) bool: the skin a person grasps with, the palm and the finger pads and sides.
 
     A finger vertex counts when its rest normal does not face away from its
-    bone's flexion direction (``normals @ flex > min_facing``: pads and sides,
-    not the nail or the knuckles' backs); a palm vertex (dominant joint the
-    wrist) when it does not face away from the palm normal; fingertip ids
+    bone's flexion direction (``normals @ flex > min_facing``, by default
+    within 120 degrees of it: pads and sides, not the nail or the knuckles'
+    backs); a palm vertex (dominant joint the wrist) when it does not face
+    away from the palm normal that way; fingertip ids
     ``tip_ids`` always count. vertices/normals (V, 3) at rest; weights (V, 16);
     rest_joints (16, 3); frames (15, 3, 3) anatomical frames (row 1 the flexion direction).
     """

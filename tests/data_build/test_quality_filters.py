@@ -5,7 +5,7 @@ import numpy as np
 import torch
 import trimesh
 
-from t2g_core.data.grasps.filters import FilterLimits, finger_mask, judge, palmar_share
+from t2g_core.data.grasps.filters import TOUCH_M, FilterLimits, finger_mask, judge, palmar_share
 from t2g_core.data.grasps.mass import MASS_RANGE_KG, object_mass_kg
 from t2g_core.data.grasps.scene import hand_kit
 from t2g_core.data.grasps.types import GRASP_TYPES
@@ -15,7 +15,7 @@ from t2g_core.domain.npz_io import load_npz
 from t2g_core.domain.schema import SLICES
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.geometry.sampling import sample_surface
-from t2g_core.metrics import ObjectCache, contact_part_labels, penetration_depth_cm
+from t2g_core.metrics import ObjectCache, contact_part_labels, penetration_depth_cm, vertices_in_contact
 import pytest
 
 
@@ -49,6 +49,7 @@ def _judge(hand, hands, mesh, part, t, points, normals, labels):
         return judge(hands, hand.faces_np, {k: x.numpy() for k, x in hand.tip_vertex_ids.items()}, mesh,
                      np.full(n, part), np.stack([finger_mask(t.fingers)] * n), np.full(n, t.min_fingers),
                      np.full(n, t.opposition), points, normals, labels, palmar_mask=hand_kit(hand).palmar,
+                     palm_ids=hand.palm_vertex_ids.numpy(), needs_palm=np.full(n, t.palm),
                      mass_kg=object_mass_kg(mesh), cache=cache)
 
 
@@ -100,11 +101,11 @@ def test_palmar_share_tells_the_palm_from_the_back_of_the_hand(hand):
     kit = hand_kit(hand)
     hands = np.stack([_rest_hand_on_box(hand, True), _rest_hand_on_box(hand, False)])
     with ObjectCache() as cache:
-        share = palmar_share(hands, kit.palmar, mesh, cache)
-        far = palmar_share(hands[:1] + [0.0, 0.0, 0.2], kit.palmar, mesh, cache)
+        share = palmar_share(vertices_in_contact(hands, mesh, TOUCH_M, cache=cache), kit.palmar)
+        far = palmar_share(vertices_in_contact(hands[:1] + [0.0, 0.0, 0.2], mesh, TOUCH_M, cache=cache), kit.palmar)
     assert share[0] >= FilterLimits().min_palmar > 0.5 > share[1]
     assert np.isnan(far[0])  # no contact: no share, which the filter rejects
-    assert 0.3 < kit.palmar.mean() < 0.8  # pads, palm and sides, not the whole skin
+    assert 0.4 < kit.palmar.mean() < 0.8  # pads, palm and sides, not the whole skin
 
 
 def test_object_mass_comes_from_volume_and_density():

@@ -9,11 +9,14 @@ on grasps that passed the earlier ones):
    touches one side scores near 1), and its component along gravity is
    below ``max_resting``: a hand the object merely rests on passes a
    simulation under one fixed gravity, the test's known false positive;
-3. at least ``min_fingers`` of its type's fingers touch the object;
+3. at least ``min_fingers`` of its type's fingers touch the object, and for
+   types that oppose the thumb to the fingers, the thumb and at least one
+   other finger;
 4. the hand touches with its palmar side, as people do: at least ``min_palmar``
-   of the hand vertices in contact (inside the object or within ``CONTACT_M``)
+   of the hand vertices that touch (inside the object or within ``TOUCH_M``)
    lie on the palm or the finger pads and sides, not the back of the hand or
-   the knuckles (``t2g_core.hand.regions.palmar_vertex_mask``);
+   the knuckles (``t2g_core.hand.regions.palmar_vertex_mask``); types that
+   wrap the part (power grasps) also hold the palm against it (within ``PALM_M``);
 5. the contact labeller names the part it aimed at;
 6. simulation displacement (PyBullet protocol, gravity -z) <= ``max_sd_cm``, with
    the object at ``mass_kg`` (the filter weighs objects realistically,
@@ -45,6 +48,8 @@ from t2g_core.metrics import (
 
 STAGES = ("penetration", "balance", "fingers", "palmar", "label", "simulation")
 CONTACT_M = 0.005
+TOUCH_M = 0.002  # skin this close touches; at 5 mm a pressed fingertip's nail side would count
+PALM_M = 0.01  # a rigid model palm against a curved part: a real palm's soft tissue fills this gap
 GRAVITY = np.array([0.0, 0.0, -1.0])  # the simulation's gravity direction (object frame)
 
 
@@ -95,6 +100,8 @@ def judge(
     obj_labels: np.ndarray,
     *,
     palmar_mask: np.ndarray,
+    palm_ids: np.ndarray,
+    needs_palm: np.ndarray,
     mass_kg: float,
     cache: ObjectCache,
     limits: FilterLimits = FilterLimits(),
@@ -111,7 +118,8 @@ def judge(
     opposition: (G,) bool, the type holds by opposition; obj_points (P, 3) m,
     obj_normals (P, 3), obj_labels (P,): the object's labelled surface points
     (the dataset's own, which the labeller counts). palmar_mask: (V,) bool, the
-    hand's palmar-side vertices; mass_kg: the object's mass in the simulation. quota: part index ->
+    hand's palmar-side vertices; palm_ids: the inner palm's vertex ids; needs_palm: (G,) bool,
+    the palm must touch; mass_kg: the object's mass in the simulation. quota: part index ->
     grasps wanted (None: simulate every survivor); budget: part index -> most
     simulations to run (None: no limit); priority: (G,) lower first.
     """
@@ -125,12 +133,17 @@ def judge(
     passed["balance"] = ok.copy()
     fingers = fingers_in_contact(vertices, tip_ids, mesh, cache=cache).astype(np.int8)
     ok &= (fingers * type_fingers).sum(1) >= min_fingers
+    thumb_opposed = (fingers[:, 0] == 1) & (fingers[:, 1:].sum(1) >= 1)
+    ok &= ~(opposition & (type_fingers[:, 0] == 1)) | thumb_opposed
     passed["fingers"] = ok.copy()
     palmar = np.full(g, np.nan)
+    palm_touch = np.zeros(g, dtype=bool)
     idx = np.flatnonzero(ok)
     if len(idx):
-        palmar[idx] = palmar_share(vertices[idx], palmar_mask, mesh, cache)
-    ok &= np.nan_to_num(palmar, nan=0.0) >= limits.min_palmar
+        palmar[idx] = palmar_share(vertices_in_contact(vertices[idx], mesh, TOUCH_M, cache=cache), palmar_mask)
+        palm = vertices_in_contact(vertices[idx][:, palm_ids], mesh, PALM_M, cache=cache)
+        palm_touch[idx] = palm.any(axis=1)
+    ok &= (np.nan_to_num(palmar, nan=0.0) >= limits.min_palmar) & (~needs_palm | palm_touch)
     passed["palmar"] = ok.copy()
     label = np.full(g, -2, dtype=np.int64)
     idx = np.flatnonzero(ok)
@@ -157,12 +170,12 @@ def judge(
     return Verdict(pd, normal, fingers, palmar, label, sd, passed)
 
 
-def palmar_share(vertices: np.ndarray, palmar_mask: np.ndarray, mesh: PartMesh, cache: ObjectCache) -> np.ndarray:
-    """(G,) share of each hand's contact vertices (inside or within ``CONTACT_M`` of the object)
-    that lie on the palmar side (``palmar_mask`` (V,) bool); NaN for a hand without contact."""
-    touch = vertices_in_contact(vertices, mesh, CONTACT_M, cache=cache)
+def palmar_share(touch: np.ndarray, palmar_mask: np.ndarray) -> np.ndarray:
+    """(G,) share of each hand's contact vertices (``touch`` (G, V) bool, e.g. from
+    ``vertices_in_contact``) that lie on the palmar side (``palmar_mask`` (V,) bool); NaN for a
+    hand without contact."""
     total = touch.sum(axis=1)
-    share = np.full(len(vertices), np.nan)
+    share = np.full(len(touch), np.nan)
     has = total > 0
     share[has] = (touch[has] & palmar_mask[None]).sum(axis=1) / total[has]
     return share

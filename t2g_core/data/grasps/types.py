@@ -38,6 +38,8 @@ class GraspType:
     fingertip grasps hold a 1 kg test object only with firmer contacts.
     start_curl: share of the pre-shape's bends the hand starts with (0: flat,
     so the palm reaches the part first; a hook must start curled).
+    palm: the palm must touch the part too (power grasps wrap fingers and palm around it).
+    Every opposition type with the thumb needs the thumb and another finger to touch.
     """
 
     name: str
@@ -48,6 +50,7 @@ class GraspType:
     opposition: bool = True
     press: float = 0.0015
     start_curl: float = 0.0
+    palm: bool = False
 
 
 def _fingers(mcp: float | tuple[float, ...], pip: float | tuple[float, ...],
@@ -71,14 +74,14 @@ GRASP_TYPES: dict[str, GraspType] = {
             "power_large",
             {**_fingers(0.55, 0.5, (-0.12, 0.0, 0.1, 0.2)), **_thumb(0.5, 0.5, 0.4, 0.2, 0.2)},
             ("tip:thumb", "tip:index", "tip:middle", "tip:ring", "inner:index", "inner:middle", "palm"),
-            ("thumb",) + FOUR, 3,
+            ("thumb",) + FOUR, 3, palm=True,
         ),
         GraspType(
             "power_small",
             {**_fingers(0.8, 0.95, (-0.05, 0.0, 0.05, 0.1)), **_thumb(0.5, 0.4, 0.6, 0.35, 0.35)},
             ("tip:thumb", "tip:index", "tip:middle", "tip:ring", "inner:index", "inner:middle",
              "inner:ring", "palm"),
-            ("thumb",) + FOUR, 3,
+            ("thumb",) + FOUR, 3, palm=True,
         ),
         GraspType(
             "pinch",
