@@ -228,6 +228,20 @@ class Probe:
                 self.cond.wait(0.1)
         raise AssertionError(f"no status for {request_id} on {topic}")
 
+    def result_of(self, request_id: str, topic: str = "/grasps/result", timeout: float = 60.0) -> dict:
+        """The result JSON that names ``request_id``, parsed."""
+        deadline = time.monotonic() + timeout
+        with self.cond:
+            while True:
+                for msg in self.msgs[topic]:
+                    res = json.loads(msg.data)
+                    if res["request_id"] == request_id:
+                        return res
+                remaining = deadline - time.monotonic()
+                if remaining <= 0:
+                    raise AssertionError(f"no result for {request_id} on {topic} in {timeout} s")
+                self.cond.wait(min(remaining, 0.5))
+
     def json_at(self, topic: str, index: int, timeout: float = 60.0) -> dict:
         """Message ``index`` (0-based) of a String JSON topic, parsed; waits for it."""
         return json.loads(self.wait(topic, index + 1, timeout)[index].data)

@@ -211,15 +211,19 @@ def test_a_newer_prompt_supersedes_a_pending_one(graph, probe, object_points):
         for i in (1, 2):
             probe.pubs["grasp_prompt"].publish(String(data=f"{PROMPT} #{i}"))
         # #2 pushed #1 out: its answer comes at once, so #2 is pending before the cloud is sent.
-        assert probe.json_at("/grasps/result", n)["prompt"] == f"{PROMPT} #1"
+        superseded = probe.json_at("/grasps/result", n)
+        assert superseded["prompt"] == f"{PROMPT} #1" and superseded["ok"] is False
+        assert superseded["error"] == "superseded by a newer prompt"
         probe.send_cloud(_cloud(object_points["mug"]))
-        results = [probe.json_at("/grasps/result", n + k) for k in range(3)]
-        by_prompt = {r["prompt"]: r for r in results}
-        assert by_prompt[f"{PROMPT} #1"]["ok"] is False
-        assert by_prompt[f"{PROMPT} #1"]["error"] == "superseded by a newer prompt"
-        assert by_prompt[f"{PROMPT} #0"]["ok"] is True and by_prompt[f"{PROMPT} #2"]["ok"] is True
-        _, status = probe.status_of(by_prompt[f"{PROMPT} #1"]["request_id"])
-        assert status.level == DiagnosticStatus.WARN
+        # Request ids count prompts. The latched result topic keeps only the newest result, so a
+        # subscriber may miss #0's when #2's follows at once; every status arrives (a deeper history).
+        k = int(superseded["request_id"].rsplit("-", 1)[1])
+        first, last = f"{NODE}-{k - 1}", f"{NODE}-{k + 1}"
+        assert probe.result_of(last)["prompt"] == f"{PROMPT} #2"
+        for request_id, level in ((first, DiagnosticStatus.OK), (superseded["request_id"], DiagnosticStatus.WARN),
+                                  (last, DiagnosticStatus.OK)):
+            _, status = probe.status_of(request_id, timeout=60)
+            assert status.level == level, (request_id, status.message)
     finally:
         probe.set_params(NODE, TIMING)
 
