@@ -1,4 +1,5 @@
-"""``t2g data build|show|stats``: build the ground-truth dataset; picture its grasps; its statistics."""
+"""``t2g data build|bank|show|stats``: build the ground-truth dataset (or restore it from a grasp bank);
+bank it; picture its grasps; its statistics."""
 from __future__ import annotations
 
 import argparse
@@ -27,7 +28,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     build.add_argument("--hand", choices=("openhand", "mano"), default="openhand", help="hand model")
     build.add_argument("--mano-path", default=None, help="your MANO_RIGHT.pkl (for --hand mano)")
     build.add_argument("--json", default=None, help="also write the manifest here ('-' = stdout)")
+    build.add_argument("--bank", default=None,
+                       help="restore the objects this grasp bank holds instead of synthesising them "
+                            "(default: the bank shipped for the preset, when there is one)")
+    build.add_argument("--from-scratch", action="store_true", help="synthesise every object; ignore any bank")
     build.set_defaults(func=_build)
+
+    bank = sub.add_parser("bank", help="write the grasp bank of a (possibly partial) build: grasps and seeds")
+    bank.add_argument("data", help="dataset folder (its shards)")
+    bank.add_argument("--out", required=True, help="bank file to write (.npz)")
+    bank.set_defaults(func=_bank)
 
     show = sub.add_parser("show", help="PNG grid of ground-truth grasps: categories (rows) x parts (columns)")
     show.add_argument("data", help="dataset folder")
@@ -46,17 +56,35 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _build(args: argparse.Namespace) -> int:
+    from t2g_core.data.bank import shipped_bank
     from t2g_core.data.build import build_dataset
     from t2g_core.data.presets import get_preset
+    from t2g_core.errors import InputError
 
+    if args.from_scratch and args.bank:
+        raise InputError("--bank and --from-scratch exclude each other")
+    bank = None if args.from_scratch else (args.bank or shipped_bank(args.preset))
+    if bank and not args.bank and (args.seed != 0 or args.hand != "openhand"):
+        bank = None  # shipped banks are seed 0 with the open hand
     manifest = build_dataset(get_preset(args.preset), args.out, workers=args.workers, seed=args.seed,
                              hand=args.hand, mano_path=args.mano_path, executor=args.executor,
-                             address=args.address)
+                             address=args.address, bank=bank)
     q = manifest["quality"]
     print(f"wrote {args.out}: {sum(c['grasps'] for c in manifest['counts'].values())} grasps, "
           f"median PD {q['pd_cm_median']} cm, median SD {q['sd_cm_median']} cm, "
           f"acceptance {q['acceptance_rate_pct']} %, hash {manifest['hash'][:12]}")
+    restored = manifest["timing"]["objects_restored_from_bank"]
+    if restored:
+        print(f"restored {restored} objects from the grasp bank {bank} (--from-scratch to synthesise them)")
     write_json(manifest, args.json)
+    return 0
+
+
+def _bank(args: argparse.Namespace) -> int:
+    from t2g_core.data.bank import export_bank
+
+    info = export_bank(args.data, args.out)
+    print(f"wrote {info['bank']}: {info['objects']} objects, {info['grasps']} grasps, {info['bytes'] / 1e6:.2f} MB")
     return 0
 
 

@@ -1,30 +1,29 @@
 """``t2g data build``: procedural objects + synthesised ground-truth grasps -> a dataset folder.
 
-Plan: every (category, split, instance) of the preset is one job; its
-object comes from ``generate_object(category, instance_seed)`` with
-``instance_seeds`` of ``t2g_core.domain.splits``, is centred at the centroid
-of its stored surface samples (``schema``), and gets its grasps from
-``t2g_core.data.grasps``. Each job's randomness comes from
-``(seed, category, split, instance)`` only, so a build is the same for any
-number of workers and after a resume.
-
-Jobs run in ``workers`` processes (one torch thread each; ``workers <= 1``
-runs them here). Each finished object is saved as a shard
-(``t2g_core.data.shards``); a rerun skips shards made under the same build
-key (preset, seed, hand and a digest of the code that makes shards). When every shard exists the split files, meshes and manifest are
-assembled (layout: ``t2g_core.domain.schema``).
+Plan: every (category, split, instance) of the preset is one job
+(``t2g_core.data.plan``), whose object gets its grasps from
+``t2g_core.data.grasps``. Jobs run in ``workers`` processes (one torch
+thread each; ``workers <= 1`` runs them here) or as Ray tasks. Each finished
+object is saved as a shard (``t2g_core.data.shards``); a rerun skips shards
+made under the same build key (preset, seed, hand and a digest of the code
+that makes shards), and a grasp bank made under that key restores its
+shards without synthesis (``t2g_core.data.bank``). When every shard exists
+the split files, meshes and manifest are assembled (layout:
+``t2g_core.domain.schema``).
 """
 from __future__ import annotations
 
+import ast
 import contextlib
+import hashlib
+import io
 import json
 import multiprocessing
 import os
 import signal
 import threading
 import time
-import zlib
-from dataclasses import dataclass
+import tokenize
 from pathlib import Path
 
 import numpy as np
@@ -36,69 +35,48 @@ from t2g_core.data.grasps.optimise import SearchConfig
 from t2g_core.data.grasps.scene import HandKit, hand_kit
 from t2g_core.data.grasps.synthesise import synthesise_object
 from t2g_core.domain.npz_io import save_npz, sha256_files
-from t2g_core.data.objects import generate_object
+from t2g_core.data.plan import ObjectJob, centred_object, job_rng, plan_jobs
 from t2g_core.data.presets import BuildPreset
 from t2g_core.domain.schema import GRASP_DIM, NUM_SURFACE_POINTS, SPLITS
 from t2g_core.data.shards import COUNT_FIELDS, Shard, build_key, load_shard, save_shard, shard_is_current, shard_path
-from t2g_core.domain.splits import instance_seeds
 from t2g_core.errors import InputError
-from t2g_core.geometry.part_mesh import PartMesh
-from t2g_core.geometry.sampling import sample_surface
 from t2g_core.hand import load_hand
 from t2g_core.hand.openhand import ASSET_PATH as OPENHAND_ASSET
 
 
-@dataclass(frozen=True)
-class ObjectJob:
-    """One object to build: category, split, index within the split, generator seed, id."""
-
-    category: str
-    split: str
-    index: int
-    instance_seed: int
-
-    @property
-    def obj_id(self) -> str:
-        return f"{self.category}-{self.split}-{self.index:03d}"
-
-
 # What a shard's content depends on besides the preset, seed and hand: the object generators,
-# the synthesiser and this module. Any change to them makes old shards stale.
+# the synthesiser and this module. Any change to their code makes old shards stale.
 _CODE_PACKAGES = ("t2g_core/data/objects", "t2g_core/data/grasps")
-_CODE_FILES = ("t2g_core/data/build.py", "t2g_core/domain/splits.py", "t2g_core/domain/schema.py", "t2g_core/domain/taxonomy.py")
+_CODE_FILES = ("t2g_core/data/build.py", "t2g_core/data/plan.py", "t2g_core/domain/splits.py", "t2g_core/domain/schema.py",
+               "t2g_core/domain/taxonomy.py")
+
+
+def _code_tokens(path: Path) -> bytes:
+    """The tokens of a Python file without comments, docstrings and layout, so that editing
+    those keeps built shards (and a shipped grasp bank) current."""
+    src = path.read_text()
+    docstrings = set()
+    for node in ast.walk(ast.parse(src)):
+        body = getattr(node, "body", None)
+        if isinstance(body, list) and body and isinstance(body[0], ast.Expr) \
+                and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str):
+            docstrings.add((body[0].lineno, body[0].col_offset))
+    skip = {tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT, tokenize.DEDENT, tokenize.ENCODING}
+    kept = [f"{t.type}:{t.string}" for t in tokenize.generate_tokens(io.StringIO(src).readline)
+            if t.type not in skip and not (t.type == tokenize.STRING and t.start in docstrings)]
+    return "\n".join(kept).encode()
 
 
 def code_digest() -> str:
-    """sha256 over the source files that determine a shard's content (and the open hand's asset)."""
+    """sha256 over the code that determines a shard's content (and the open hand's asset bytes)."""
     root = Path(__file__).resolve().parents[2]
     files = sorted(p for pkg in _CODE_PACKAGES for p in (root / pkg).glob("*.py"))
-    files += [root / f for f in _CODE_FILES] + [OPENHAND_ASSET]
-    return sha256_files(f for f in files if f.is_file())
-
-
-def plan_jobs(preset: BuildPreset) -> list[ObjectJob]:
-    """Every object of ``preset``, in dataset order (split, then category, then instance)."""
-    jobs = []
-    for split in SPLITS:
-        cats = preset.unseen if split == "unseen" else preset.categories
-        for cat in cats:
-            for i, s in enumerate(instance_seeds(cat, split, preset.instances.get(split, 0))):
-                jobs.append(ObjectJob(cat, split, i, s))
-    return jobs
-
-
-def job_rng(seed: int, job: ObjectJob) -> np.random.Generator:
-    """The job's random generator, a function of (seed, category, split, instance) only."""
-    return np.random.default_rng([seed, zlib.crc32(job.category.encode()), SPLITS.index(job.split), job.index])
-
-
-def centred_object(job: ObjectJob, rng: np.random.Generator) -> tuple[PartMesh, np.ndarray, np.ndarray, np.ndarray]:
-    """The job's mesh and NUM_SURFACE_POINTS labelled surface samples, centred on the samples' centroid."""
-    mesh = generate_object(job.category, job.instance_seed)
-    surf = sample_surface(mesh, NUM_SURFACE_POINTS, seed=int(rng.integers(2**31)))
-    centre = surf.points.mean(axis=0)
-    mesh = PartMesh(mesh.vertices - centre, mesh.faces, mesh.face_labels, mesh.part_names, mesh.category, mesh.family)
-    return mesh, surf.points - centre, surf.normals, surf.labels
+    files += [root / f for f in _CODE_FILES]
+    digest = hashlib.sha256()
+    for f in files:
+        digest.update(f.relative_to(root).as_posix().encode() + b"\0" + _code_tokens(f) + b"\0")
+    digest.update(sha256_files([OPENHAND_ASSET]).encode())
+    return digest.hexdigest()
 
 
 def build_object(kit: HandKit, job: ObjectJob, preset: BuildPreset, seed: int, key: str) -> Shard:
@@ -253,13 +231,15 @@ EXECUTORS = ("local", "ray")
 
 def build_dataset(preset: BuildPreset, out_dir: str | Path, *, workers: int = 2, seed: int = 0,
                   hand: str = "openhand", mano_path: str | None = None, progress: bool = True,
-                  executor: str = "local", address: str | None = None) -> dict:
+                  executor: str = "local", address: str | None = None, bank: str | Path | None = None) -> dict:
     """Build (or finish) the dataset of ``preset`` in ``out_dir``; returns the manifest.
 
     Resumable: objects whose shard exists under the same build key are not
     built again. Deterministic for a given (preset, seed, hand), whatever the
     executor: ``local`` processes (``workers``), or Ray tasks
     (``t2g_core.data.ray_executor``; ``address`` joins a running cluster).
+    bank: a grasp bank (``t2g_core.data.bank``) made under this build's key:
+    its objects are restored, not synthesised (InputError if the key differs).
     """
     if workers < 0:
         raise InputError(f"--workers must be >= 0, got {workers}")
@@ -269,9 +249,14 @@ def build_dataset(preset: BuildPreset, out_dir: str | Path, *, workers: int = 2,
         raise InputError("--address names a Ray cluster: use it with --executor ray")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    load_hand(hand, mano_path=mano_path)  # fail early on a missing MANO file
+    hand_model = load_hand(hand, mano_path=mano_path)  # fail early on a missing MANO file
     key = build_key({"preset": preset.to_json(), "seed": seed, "hand": hand, "code": code_digest()})
     jobs = plan_jobs(preset)
+    restored = 0
+    if bank is not None:
+        from t2g_core.data.bank import restore_bank
+
+        restored = restore_bank(bank, out_dir, jobs, seed, key, hand_model)
     todo = [j for j in jobs if not shard_is_current(shard_path(out_dir, j.obj_id), key)]
     start = time.perf_counter()
     with tqdm(total=len(jobs), initial=len(jobs) - len(todo), desc=f"data build ({preset.name})", unit="obj",
@@ -295,6 +280,7 @@ def build_dataset(preset: BuildPreset, out_dir: str | Path, *, workers: int = 2,
         "timing": {
             "wall_time_s": wall,
             "objects_built": len(todo),
+            "objects_restored_from_bank": restored,
             "workers": workers,
             "executor": executor,
             "object_seconds_total": float(sum(s.seconds for s in shards)),

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from t2g_core.cli import main
-from t2g_core.data.build import build_dataset, build_object, job_rng, plan_jobs
+from t2g_core.data.build import build_dataset, build_object
+from t2g_core.data.plan import job_rng, plan_jobs
 from t2g_core.data.grasps.scene import hand_kit
 from t2g_core.domain.npz_io import load_npz, sha256_files
 from t2g_core.domain.schema import SPLITS
@@ -120,3 +121,33 @@ def test_stats_count_what_was_built(built, tmp_path, capsys):
     assert "mug" in table and "handle" in table and f"{kept} grasps" in table
     assert main(["data", "stats", str(tmp_path)]) == 2
     assert "no shards" in capsys.readouterr().err
+
+
+def test_a_bank_restores_the_build_without_synthesis(built, small_preset, tmp_path, capsys):
+    out, manifest = built
+    bank = tmp_path / "bank.npz"
+    assert main(["data", "bank", str(out), "--out", str(bank)]) == 0
+    assert "2 objects" in capsys.readouterr().out
+    restored = build_dataset(small_preset, tmp_path / "restored", workers=0, seed=3, progress=False, bank=bank)
+    assert restored["timing"]["objects_restored_from_bank"] == 2 and restored["timing"]["objects_built"] == 0
+    assert restored["hash"] == manifest["hash"]  # byte-identical split files
+    assert restored["quality"]["funnel"] == manifest["quality"]["funnel"]
+    for job in plan_jobs(small_preset):
+        a, b = load_shard(shard_path(out, job.obj_id)), load_shard(shard_path(tmp_path / "restored", job.obj_id))
+        assert np.array_equal(a.points, b.points) and np.array_equal(a.vec, b.vec) and a.family == b.family
+        assert np.allclose(a.joints, b.joints, atol=1e-6) and np.array_equal(a.sd_cm, b.sd_cm)
+    # a partial bank restores what it holds; the build makes the rest
+    first = plan_jobs(small_preset)[0]
+    partial_dir = tmp_path / "partial"
+    (partial_dir / "shards").mkdir(parents=True)
+    shutil.copy(shard_path(out, first.obj_id), shard_path(partial_dir, first.obj_id))
+    shutil.copy(out / "manifest.json", partial_dir / "manifest.json")
+    export = main(["data", "bank", str(partial_dir), "--out", str(tmp_path / "partial.npz")])
+    assert export == 0
+    again = build_dataset(small_preset, tmp_path / "resumed", workers=0, seed=3, progress=False,
+                          bank=tmp_path / "partial.npz")
+    assert again["timing"]["objects_restored_from_bank"] == 1 and again["timing"]["objects_built"] == 1
+    assert again["hash"] == manifest["hash"]
+    # another seed is another build: the bank does not apply
+    with pytest.raises(InputError, match="build key"):
+        build_dataset(small_preset, tmp_path / "other", workers=0, seed=4, progress=False, bank=bank)

@@ -4,7 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from t2g_core.data.build import build_dataset, plan_jobs
+from t2g_core.data.build import build_dataset
+from t2g_core.data.plan import plan_jobs
 from t2g_core.data.shards import load_shard, shard_path
 from t2g_core.errors import InputError
 
