@@ -62,6 +62,15 @@ class TextEncoder:
         """Per prompt: (tokens (L_i, D), pooled (D,)) CPU float32 tensors."""
         raise NotImplementedError
 
+    def preload(self, prompts: list[str], batch_size: int = 256) -> None:
+        """Encode ``prompts`` now, ``batch_size`` at a time, and grow the cache to keep all of them
+        (training draws its prompts from a fixed set: no step then waits for the encoder)."""
+        unique = list(dict.fromkeys(p.strip() if isinstance(p, str) else p for p in prompts))
+        with self._lock:
+            self.cache_size = max(self.cache_size, len(self._cache) + len(unique))
+        for i in range(0, len(unique), batch_size):
+            self.encode(unique[i : i + batch_size])
+
     def encode(self, prompts: list[str]) -> TextBatch:
         """Encode prompts (each a non-empty string); padded to the longest one."""
         if isinstance(prompts, str) or not prompts:

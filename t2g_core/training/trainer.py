@@ -10,6 +10,10 @@ on CUDA; ``batch_size`` is per process). Rank 0 writes into ``out``:
   with the best validation metric (the last epoch without a val split);
 - ``log.json``: per epoch train loss, validation metrics, seconds, step time.
 
+The frozen text encoder runs once per distinct prompt, all of them before the
+first step when the views draw from a fixed set (``training.prompts``);
+validation views are fixed, so they are drawn once (``MemoDataset``).
+
 ``resume=True`` continues from ``last.pt`` after an interruption; with the same
 seed the continued run matches an uninterrupted one (data randomness is a
 function of seed, epoch and item; the loss RNG state is saved).
@@ -37,7 +41,9 @@ from t2g_core.models.config import apply_overrides, from_dict
 from t2g_core.models.grasp_codec import GraspNormalizer
 from t2g_core.models.text_encoder import load_text_encoder
 from t2g_core.training import distributed
+from t2g_core.training.memo_dataset import MemoDataset
 from t2g_core.training.objectives import OBJECTIVES, prepare_grasps, prepare_parts
+from t2g_core.training.prompts import training_prompts
 
 
 @dataclass
@@ -116,7 +122,10 @@ class Trainer:
         self.val_split = SplitData.load(opts.data, "val") if has_val else None
         self.train_set = self._dataset(self.train_split, opts.seed)
         # Validation views are drawn once (epoch 0, a fixed seed) so epochs compare.
-        self.val_set = self._dataset(self.val_split, opts.seed + 1) if has_val else None
+        self.val_set = MemoDataset(self._dataset(self.val_split, opts.seed + 1)) if has_val else None
+        prompts = training_prompts([s for s in (self.train_split, self.val_split) if s is not None], self.view)
+        if prompts:
+            self.text_encoder.preload(prompts)
         self.model = build_model(opts.kind, cfg)
         if self.grasps:
             self.model.normalizer = GraspNormalizer.fit(self.train_set.stats_vectors())
@@ -163,7 +172,9 @@ class Trainer:
             sampler = SequentialSampler(dataset)
         per_step = max(1, self.opts.batch_size // self.opts.grasps_per_cloud) if self.grasps else self.opts.batch_size
         return DataLoader(
-            dataset, batch_size=per_step, sampler=sampler, num_workers=self.opts.workers,
+            # Memoised items live in this process: workers would draw them again.
+            dataset, batch_size=per_step, sampler=sampler,
+            num_workers=0 if isinstance(dataset, MemoDataset) else self.opts.workers,
             collate_fn=collate_grasps if self.grasps else collate_parts,
             pin_memory=self.ctx.device.type == "cuda",
         )

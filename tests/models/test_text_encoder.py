@@ -55,3 +55,16 @@ def test_bad_prompts_and_missing_clip_are_input_errors(encoder, tmp_path):
         CLIPTextEncoder(tmp_path / "nowhere")
     with pytest.raises(InputError):
         load_text_encoder("bert")
+
+
+def test_preload_encodes_in_batches_and_keeps_every_prompt(encoder, monkeypatch):
+    prompts = [f"Grasp the part number {i} of the test object" for i in range(7)]
+    calls = []
+    real = type(encoder)._encode
+    monkeypatch.setattr(type(encoder), "_encode", lambda self, p: calls.append(list(p)) or real(self, p))
+    monkeypatch.setattr(encoder, "cache_size", 2)
+    encoder.preload(prompts + prompts[:2], batch_size=3)
+    assert [len(c) for c in calls] == [3, 3, 1] and encoder.cache_size >= 7  # grown to hold them all
+    before = len(calls)
+    out = encoder.encode(prompts[::-1])
+    assert len(calls) == before and out.tokens.shape[0] == 7  # every one served from the cache
