@@ -11,7 +11,7 @@ Families:
 - ``tapered``: no shoulder: the body narrows steadily from low on its side
   into the neck (sauce, oil and flask bottles), screw or sports cap.
 - ``flip_cap``: squeeze bottles: a straight body with a flat, short
-  shoulder, a short wide neck and a flip-top cap with a hinge and thumb tab.
+  shoulder, a short wide neck (1.2-2 cm) and a flip-top cap with a hinge and thumb tab.
 
 Sizes: overall height 10-33 cm, body diameter 4-10 cm, caps 2.4-4 cm across.
 """
@@ -105,9 +105,9 @@ def generate(rng: np.random.Generator, family: str) -> PartMesh:
         cap_h = rng.uniform(0.008, 0.012) if rng.random() < 0.4 else rng.uniform(0.025, 0.045)
         neck_len = rng.uniform(0.05, min(0.10, 0.3 * height))
     elif family == "flip_cap":
-        cap_r = rng.uniform(0.014, min(0.02, 0.75 * radius))
+        cap_r = rng.uniform(max(0.014, 0.4 * radius), min(0.02, 0.75 * radius))
         cap_h = rng.uniform(0.018, 0.028)
-        neck_len = rng.uniform(0.008, 0.014)
+        neck_len = rng.uniform(0.012, 0.02)
     else:
         cap_r = rng.uniform(0.012, min(0.019, 0.6 * radius))
         cap_h = rng.uniform(0.012, 0.022)
