@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import torch
 
-from t2g_core.data.grasps.scene import SDF, HandKit, ObjectScene
+from t2g_core.data.grasps.scene import PART, REST, SDF, HandKit, ObjectScene
 from t2g_core.hand.subset import SubsetOutput
 
 CLOSE_M = 0.01  # alignment counts fully within about this distance
@@ -78,12 +78,11 @@ def group_contacts(kit: HandKit, scene: ObjectScene, spec: BatchSpec, world: Sub
                    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
     """Per hand and contact group: the nearest candidate's distance (B, G) m to the hand's part
     (the SDF, negative, where the candidate is inside the object),
-    its position and skin normal (B, G, 3). fields: (B, S, C) scene fields at the subset vertices."""
+    its position and skin normal (B, G, 3). fields: (B, S, 3) the hands' part fields
+    (``ObjectScene.query``) at the subset vertices."""
     b, g = len(world.vertices), len(kit.groups)
-    chan = scene.part_channel(spec.part)[:, None, None].expand(-1, len(kit.cand_rows), 1)
     cand = fields[:, kit.cand_rows]
-    d = torch.gather(cand, 2, chan)[..., 0]
-    d = torch.where(cand[..., SDF] < 0, cand[..., SDF], d).view(b, g, -1)  # (B, G, M), signed
+    d = torch.where(cand[..., SDF] < 0, cand[..., SDF], cand[..., PART]).view(b, g, -1)  # (B, G, M), signed
     dist, arg = d.min(dim=2)
     rows = kit.cand_rows.view(g, -1)[torch.arange(g)[None], arg]  # (B, G) subset rows
     idx = rows[..., None].expand(-1, -1, 3)
@@ -104,7 +103,7 @@ def grasp_energy(kit: HandKit, scene: ObjectScene, spec: BatchSpec, world: Subse
     vectors; near_points: (B, M, 3) object surface points near each hand;
     offset: (B,) target contact distance (m; negative presses into the surface).
     """
-    fields = scene.fields.query(world.vertices)  # (B, S, C)
+    fields = scene.query(world.vertices, spec.part)  # (B, S, 3)
     dist, pos, nrm = group_contacts(kit, scene, spec, world, fields)
     act = spec.active
     terms = {"contact": w.contact * (act * (dist - offset[:, None]).abs()).sum(1)}
@@ -116,8 +115,7 @@ def grasp_energy(kit: HandKit, scene: ObjectScene, spec: BatchSpec, world: Subse
     terms["closure"] = w.closure * spec.closure * (torque * torque).sum(-1)
 
     terms["penetration"] = w.penetration * torch.relu(-fields[..., SDF]).sum(1)
-    rest = torch.gather(fields, 2, scene.rest_channel(spec.part)[:, None, None].expand(-1, fields.shape[1], 1))
-    terms["others"] = w.others * torch.relu(LABEL_MARGIN_M - rest[..., 0]).sum(1)
+    terms["others"] = w.others * torch.relu(LABEL_MARGIN_M - fields[..., REST]).sum(1)
 
     hand_out = world.as_hand_output()
     proxies = kit.hand.collision_proxies(hand_out)

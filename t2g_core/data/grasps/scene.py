@@ -60,30 +60,38 @@ class FieldGrid(torch.nn.Module):
         return (sampled + outside).T.reshape(*points.shape[:-1], -1)
 
 
+SDF, PART, REST = 0, 1, 2  # the channels of a part's fields
+
+
 @dataclass
 class ObjectScene:
     """The object for the energies, object frame, metres.
 
-    fields: channels ``SDF`` (signed distance to the object, negative
-    inside), then per part p ``part_channel(p)`` (distance to that part) and
-    ``rest_channel(p)`` (distance to all other parts; large for a one-part
-    object); sdf: the object's SDFGrid (same lattice); points: (N, 3)
-    surface points for the hand-inside-object test.
+    part_fields: per part p, a FieldGrid with channels ``SDF`` (signed
+    distance to the object, negative inside), ``PART`` (distance to part p)
+    and ``REST`` (distance to the other parts; large for a one-part object),
+    so a hand aimed at p samples only its three channels; sdf: the object's
+    SDFGrid (same lattice); points: (N, 3) surface points for the
+    hand-inside-object test.
     """
 
-    fields: FieldGrid
+    part_fields: tuple[FieldGrid, ...]
     sdf: SDFGrid
-    num_parts: int
     points: torch.Tensor
 
-    def part_channel(self, part: torch.Tensor) -> torch.Tensor:
-        return 1 + part
+    @property
+    def num_parts(self) -> int:
+        return len(self.part_fields)
 
-    def rest_channel(self, part: torch.Tensor) -> torch.Tensor:
-        return 1 + self.num_parts + part
+    def query(self, points: torch.Tensor, part: torch.Tensor) -> torch.Tensor:
+        """(B, S, 3) channels SDF, PART, REST at points (B, S, 3) m for hands aimed at part (B,)."""
+        out = points.new_zeros(*points.shape[:-1], 3)
+        for p in torch.unique(part).tolist():
+            rows = torch.nonzero(part == p).flatten()
+            out = out.index_put((rows,), self.part_fields[p].query(points[rows]))
+        return out
 
 
-SDF = 0
 NO_OTHER_PART_M = 1.0  # "distance to the other parts" of a one-part object
 EXACT_BAND_M = 0.03  # part distances are exact this close to the part; farther they only guide
 
@@ -119,11 +127,12 @@ def object_scene(mesh: PartMesh, points: np.ndarray, labels: np.ndarray, num_par
             return np.full(shape, NO_OTHER_PART_M)
         return part_distance(points[mask], lattice, shape, sdf.lo.numpy(), sdf.spacing)
 
-    channels = [sdf.values.numpy()]
-    channels += [distance(labels == p) for p in range(num_parts)]
-    channels += [distance(labels != p) for p in range(num_parts)]
-    fields = FieldGrid(torch.as_tensor(np.stack(channels)), sdf.lo, sdf.spacing)
-    return ObjectScene(fields, sdf, num_parts, torch.as_tensor(inside_points, dtype=torch.float32))
+    fields = tuple(
+        FieldGrid(torch.as_tensor(np.stack([sdf.values.numpy(), distance(labels == p), distance(labels != p)])),
+                  sdf.lo, sdf.spacing)
+        for p in range(num_parts)
+    )
+    return ObjectScene(fields, sdf, torch.as_tensor(inside_points, dtype=torch.float32))
 
 
 @dataclass
