@@ -9,7 +9,8 @@ reuse per-object work (voxels, convex parts, proximity) across calls.
 """
 from t2g_core.metrics.contact import contact_ratio, fingers_in_contact, grasp_in_contact, vertices_in_contact
 from t2g_core.metrics.diversity import diversity
-from t2g_core.metrics.gripper_simulation import gripper_hold, object_mass_kg
+from t2g_core.metrics.gripper_simulation import gripper_hold
+from t2g_core.metrics.mass import object_mass_kg
 from t2g_core.metrics.intersection_volume import solid_intersection_volume_cm3
 from t2g_core.metrics.object_cache import ObjectCache
 from t2g_core.metrics.part_labels import NO_CONTACT, contact_part_labels, part_accuracy

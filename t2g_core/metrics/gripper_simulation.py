@@ -2,8 +2,8 @@
 
 Protocol (PyBullet, DIRECT, time step 1/240 s, 150 solver iterations; the
 object's VHACD convex decomposition as in ``simulation``): the object floats
-free at its realistic mass (``object_mass_kg``: mesh volume x ``DENSITY_KG_M3``,
-clamped to 0.05-1.0 kg, or the mass given) with friction ``OBJECT_FRICTION``.
+free at its realistic mass (``t2g_core.metrics.mass.object_mass_kg``: mesh volume
+x its category's material density, clamped to 0.05-1.0 kg, or the mass given) with friction ``OBJECT_FRICTION``.
 The gripper (``GripperConfig``: a palm box and two finger boxes on prismatic
 joints) stands at the grasp with its fingers at the pre-grasp opening, moved
 by a fixed constraint. Without gravity the fingers close, position-controlled
@@ -28,11 +28,10 @@ from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.gripper.config import GripperConfig
 from t2g_core.metrics.convex_decomposition import VHACD_RESOLUTION, ConvexDecomposition
+from t2g_core.metrics.mass import object_mass_kg
 from t2g_core.metrics.object_cache import ObjectCache, cache_or_temporary
 from t2g_core.metrics.simulation import GRAVITY_M_S2, SOLVER_ITERATIONS, TIME_STEP_S, _gravity
 
-DENSITY_KG_M3 = 500.0  # a household object: plastic, wood or ceramic with hollows
-MIN_MASS_KG, MAX_MASS_KG = 0.05, 1.0
 OBJECT_FRICTION, OBJECT_RESTITUTION = 1.0, 0.0
 FINGER_MASS_KG, PALM_MASS_KG = 0.05, 0.7
 FINGER_SPEED_M_S = 0.1
@@ -40,14 +39,6 @@ CLOSE_S, LIFT_S, SHAKE_S = 0.3, 0.4, 0.6
 LIFT_M = 0.1
 SHAKE_AMPLITUDE_M, SHAKE_HZ = 0.02, 2.0
 CHECK_EVERY = 30  # steps between early-stop checks: a grasp that lost the object stops there
-
-
-def object_mass_kg(obj_mesh: PartMesh, *, density_kg_m3: float = DENSITY_KG_M3,
-                   cache: ObjectCache | None = None) -> float:
-    """The object's mass for the check (kg): its mesh volume (m^3) x density, clamped to 0.05-1.0 kg."""
-    with cache_or_temporary(cache) as objects:
-        volume = abs(float(objects.mesh(obj_mesh).volume))
-    return float(np.clip(volume * density_kg_m3, MIN_MASS_KG, MAX_MASS_KG))
 
 
 def _gripper(client: int, pose: np.ndarray, opening: float, cfg: GripperConfig) -> tuple[int, int]:

@@ -6,7 +6,7 @@ import torch
 import trimesh
 
 from t2g_core.data.grasps.filters import TOUCH_M, FilterLimits, finger_mask, judge, palmar_share
-from t2g_core.data.grasps.mass import MASS_RANGE_KG, object_mass_kg
+from t2g_core.metrics.mass import MASS_RANGE_KG, object_mass_kg
 from t2g_core.data.grasps.scene import hand_kit
 from t2g_core.data.grasps.types import GRASP_TYPES
 from t2g_core.errors import InputError

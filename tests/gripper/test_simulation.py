@@ -9,7 +9,9 @@ from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.gripper import GripperConfig
 from t2g_core.metrics import ObjectCache, gripper_hold, object_mass_kg
-from t2g_core.metrics.gripper_simulation import MAX_MASS_KG, MIN_MASS_KG
+from t2g_core.metrics.mass import MASS_RANGE_KG
+
+MIN_MASS_KG, MAX_MASS_KG = MASS_RANGE_KG
 
 
 def _box(extents) -> PartMesh:

@@ -18,7 +18,7 @@ import torch
 
 from t2g_core.data.grasps.filters import STAGES, FilterLimits, finger_mask, judge
 from t2g_core.data.grasps.init import PartSamples, batch_spec, initial_states
-from t2g_core.data.grasps.mass import object_mass_kg
+from t2g_core.metrics.mass import object_mass_kg
 from t2g_core.data.grasps.optimise import HandState, SearchConfig, mano_parameters, optimise
 from t2g_core.data.grasps.part_shape import part_shape, suitable_types
 from t2g_core.data.grasps.scene import HandKit, object_scene

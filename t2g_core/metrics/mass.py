@@ -1,10 +1,11 @@
-"""Realistic object masses for the ground-truth simulation filter.
+"""Realistic object masses: for the ground-truth simulation filter and the gripper check.
 
 The field's simulation metric weighs every object at 1 kg, a protocol
-constant that keeps numbers comparable between papers; ``t2g eval`` keeps it.
-A real bottle held by its cap, or a wine glass by its stem, weighs far less,
-and a grasp that holds the real object is a good training grasp even when it
-would drop a 1 kg one. So the filter simulates each object at its own mass:
+constant that keeps numbers comparable between papers; ``t2g eval`` keeps it
+for SD. A real bottle held by its cap, or a wine glass by its stem, weighs
+far less, and a grasp that holds the real object is a good training grasp
+(or robot grasp) even when it would drop a 1 kg one. So the ground-truth
+filter and the gripper check weigh each object at its own mass:
 its mesh volume times a density typical of its material, clamped to
 ``MASS_RANGE_KG``. Procedural mugs and wine glasses are hollow shells, so the
 solid material's density applies; the other objects are solid meshes of
@@ -17,6 +18,7 @@ import numpy as np
 
 from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
+from t2g_core.metrics.object_cache import ObjectCache, cache_or_temporary
 
 MASS_RANGE_KG = (0.05, 1.0)
 
@@ -35,15 +37,18 @@ DENSITY_KG_M3: dict[str, tuple[float, str]] = {
     "spatula": (1200.0, "nylon or steel head, plastic handle"),
     "ladle": (2000.0, "steel or nylon, thin"),
 }
-DEFAULT_DENSITY_KG_M3 = 1000.0  # objects of other categories: about water
+DEFAULT_DENSITY_KG_M3 = 500.0  # another household object: plastic, wood or ceramic with hollows
 
 
-def object_mass_kg(mesh: PartMesh) -> float:
-    """Mass (kg) of a watertight object mesh (metres) from its volume and its category's density."""
-    tm = mesh.to_trimesh()
+def object_mass_kg(mesh: PartMesh, *, density_kg_m3: float | None = None, cache: ObjectCache | None = None) -> float:
+    """Mass (kg) of a watertight object mesh (metres): its volume times ``density_kg_m3`` (default:
+    its category's, ``DENSITY_KG_M3``, else ``DEFAULT_DENSITY_KG_M3``), clamped to ``MASS_RANGE_KG``."""
+    with cache_or_temporary(cache) as objects:
+        tm = objects.mesh(mesh)
     volume = float(abs(tm.volume))
     if not (tm.is_watertight and np.isfinite(volume) and volume > 0):
         raise InputError(f"a {mesh.category or 'object'} mesh must be watertight with a positive volume "
                          "to weigh it; repair it or pass a mass")
-    density = DENSITY_KG_M3.get(mesh.category, (DEFAULT_DENSITY_KG_M3, ""))[0]
-    return float(np.clip(volume * density, *MASS_RANGE_KG))
+    if density_kg_m3 is None:
+        density_kg_m3 = DENSITY_KG_M3.get(mesh.category, (DEFAULT_DENSITY_KG_M3, ""))[0]
+    return float(np.clip(volume * density_kg_m3, *MASS_RANGE_KG))
