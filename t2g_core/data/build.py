@@ -229,6 +229,11 @@ def assemble(out_dir: Path, jobs: list[ObjectJob], hand: str) -> tuple[list[Shar
 EXECUTORS = ("local", "ray")
 
 
+def dataset_build_key(preset: BuildPreset, seed: int, hand: str) -> str:
+    """The build key of shards (and grasp banks) that this code makes for (preset, seed, hand)."""
+    return build_key({"preset": preset.to_json(), "seed": seed, "hand": hand, "code": code_digest()})
+
+
 def build_dataset(preset: BuildPreset, out_dir: str | Path, *, workers: int = 2, seed: int = 0,
                   hand: str = "openhand", mano_path: str | None = None, progress: bool = True,
                   executor: str = "local", address: str | None = None, bank: str | Path | None = None) -> dict:
@@ -250,7 +255,7 @@ def build_dataset(preset: BuildPreset, out_dir: str | Path, *, workers: int = 2,
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     hand_model = load_hand(hand, mano_path=mano_path)  # fail early on a missing MANO file
-    key = build_key({"preset": preset.to_json(), "seed": seed, "hand": hand, "code": code_digest()})
+    key = dataset_build_key(preset, seed, hand)
     jobs = plan_jobs(preset)
     restored = 0
     if bank is not None:
