@@ -7,7 +7,9 @@ load falls on both alike. The older commit's ``t2g_core`` is exported with
 ``git archive`` into a temporary folder and run from there (nothing in the
 work tree changes). Prints, per model kind and per run, samples/s over the
 epochs (training and validation; ``seconds`` of log.json) and end to end (the
-whole command, start-up included), then the per-epoch train and validation
+whole command, start-up included) and in the training steps alone (log.json
+``step_s``: batch preparation, forward, backward, optimiser; no data loading),
+then the per-epoch train and validation
 losses of both, which must agree: the data of an epoch is a function of seed,
 epoch and item, and the speed-ups keep the arithmetic.
 
@@ -53,8 +55,9 @@ def samples_per_epoch(data: Path, kind: str, grasps_per_cloud: int) -> int:
 
 
 def run_once(label: str, cwd: Path, kind: str, args: argparse.Namespace, out: Path) -> dict:
+    workers = args.new_workers if label == "new" and args.new_workers is not None else args.workers
     cmd = [sys.executable, "-c", TRAIN_CLI, "train", kind, "--data", str(args.data.resolve()), "--out", str(out),
-           "--epochs", str(args.epochs), "--seed", str(args.seed), "--workers", str(args.workers),
+           "--epochs", str(args.epochs), "--seed", str(args.seed), "--workers", str(workers),
            "--batch-size", str(args.segnet_batch if kind == "segnet" else args.batch_size),
            "--partial-prob", str(args.partial_prob), "--text-style", args.text_style, "--no-progress"]
     env = dict(os.environ, OMP_NUM_THREADS=str(args.threads), MKL_NUM_THREADS=str(args.threads))
@@ -66,6 +69,7 @@ def run_once(label: str, cwd: Path, kind: str, args: argparse.Namespace, out: Pa
         raise SystemExit(f"{label} {kind} failed ({proc.returncode}):\n{proc.stderr[-3000:]}")
     log = json.loads((out / "log.json").read_text())["epochs"]
     return {"label": label, "kind": kind, "wall_s": wall, "epoch_s": sum(e["seconds"] for e in log),
+            "step_s": sum(e["steps"] * e["step_s"] for e in log),
             "train_loss": [e["train_loss"] for e in log], "val_loss": [e.get("val_loss") for e in log]}
 
 
@@ -80,7 +84,8 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--batch-size", type=int, default=64)
     ap.add_argument("--segnet-batch", type=int, default=16)
-    ap.add_argument("--workers", type=int, default=0)
+    ap.add_argument("--workers", type=int, default=0, help="DataLoader workers of both")
+    ap.add_argument("--new-workers", type=int, default=None, help="DataLoader workers of the new run (default --workers)")
     ap.add_argument("--threads", type=int, default=1, help="torch threads of both (OMP_NUM_THREADS)")
     ap.add_argument("--partial-prob", type=float, default=0.25)
     ap.add_argument("--text-style", default="mixed")
@@ -97,17 +102,20 @@ def main() -> int:
             for r in range(args.rounds):
                 for label, cwd in (("old", old_tree), ("new", REPO)):
                     row = run_once(label, cwd, kind, run_args, Path(tmp) / f"{kind}_{label}_{r}")
-                    row.update(round=r, samples=n, samples_per_s=n / row["epoch_s"], end_to_end_per_s=n / row["wall_s"])
+                    row.update(round=r, samples=n, samples_per_s=n / row["epoch_s"], end_to_end_per_s=n / row["wall_s"],
+                               step_samples_per_s=n / row["step_s"])
                     rows.append(row)
                     print(f"{kind:9s} round {r} {label}: {row['samples_per_s']:7.1f} samples/s over the epochs, "
+                          f"{row['step_samples_per_s']:7.1f} in the training steps, "
                           f"{row['end_to_end_per_s']:7.1f} end to end ({n} samples, {row['wall_s']:.1f} s)", flush=True)
     print()
     for kind in args.kinds:
         mine = [r for r in rows if r["kind"] == kind]
-        old = [r["samples_per_s"] for r in mine if r["label"] == "old"]
-        new = [r["samples_per_s"] for r in mine if r["label"] == "new"]
-        print(f"{kind}: old {max(old):.1f} / new {max(new):.1f} samples/s (best of {args.rounds}): "
-              f"{max(new) / max(old):.2f}x")
+        for key, what in (("samples_per_s", "over the epochs"), ("step_samples_per_s", "in the training steps"),
+                          ("end_to_end_per_s", "end to end")):
+            old = max(r[key] for r in mine if r["label"] == "old")
+            new = max(r[key] for r in mine if r["label"] == "new")
+            print(f"{kind} {what}: old {old:.1f} / new {new:.1f} samples/s (best of {args.rounds}): {new / old:.2f}x")
         o = next(r for r in mine if r["label"] == "old")
         w = next(r for r in mine if r["label"] == "new")
         for e in range(args.epochs):
