@@ -34,16 +34,21 @@ __all__ = ["OUTPUTS", "RESULT", "STATUS", "GraspReply", "Output", "RequestOption
 class RequestOptions:
     """What a request's settings mean; the grasp node's parameters of the same names.
 
-    ``seed`` -1 draws a new random seed per request. ``max_points``: larger
-    clouds are refused; clouds larger than the pipeline takes are subsampled.
+    ``preset`` names the pipeline's settings preset (``fast`` or ``paper``,
+    ``t2g_core.pipeline.presets``); ``diffusion_steps`` and
+    ``candidates_per_grasp`` 0 and ``opt_iterations`` -1 keep the preset's, other
+    values override it. ``seed`` -1 draws a new random seed per request.
+    ``max_points``: larger clouds are refused; clouds larger than the pipeline
+    takes are subsampled.
     A prompt runs on a cloud received at most ``max_cloud_age_s`` before it,
     else on the first within ``cloud_wait_timeout_s`` after it.
     """
 
     num_grasps: int = 20
-    diffusion_steps: int = 100
-    opt_iterations: int = 200
-    candidates_per_grasp: int = 2
+    preset: str = "fast"
+    diffusion_steps: int = 0
+    opt_iterations: int = -1
+    candidates_per_grasp: int = 0
     seed: int = -1
     max_points: int = 2_000_000
     max_cloud_age_s: float = 1.0
@@ -60,6 +65,18 @@ class RequestOptions:
     @property
     def pipeline_seed(self) -> int | None:
         return None if self.seed < 0 else self.seed
+
+    @property
+    def pipeline_settings(self) -> dict[str, Any]:
+        """``synthesize`` keywords: the preset, and the settings that override it."""
+        out: dict[str, Any] = {"preset": self.preset}
+        if self.diffusion_steps > 0:
+            out["diffusion_steps"] = self.diffusion_steps
+        if self.opt_iterations >= 0:
+            out["opt_iterations"] = self.opt_iterations
+        if self.candidates_per_grasp > 0:
+            out["candidates_per_grasp"] = self.candidates_per_grasp
+        return out
 
 
 @dataclass(frozen=True)
@@ -178,10 +195,8 @@ def serve(pipeline: Synthesizer, cloud: PointCloud2, prompt: str, request_id: st
         limit = pipeline.config.max_input_points
         if len(points) > limit:  # max_points may allow more than the pipeline takes
             points = points[subsample_points(points, limit, seed=seed)]
-        grasps = pipeline.synthesize(
-            points, prompt, num_grasps=options.num_grasps, seed=seed, diffusion_steps=options.diffusion_steps,
-            opt_iterations=options.opt_iterations, candidates_per_grasp=options.candidates_per_grasp,
-        )
+        grasps = pipeline.synthesize(points, prompt, num_grasps=options.num_grasps, seed=seed,
+                                     **options.pipeline_settings)
     except InputError as exc:
         return failure(request_id, prompt, header, str(exc))
     result = grasp_result(grasps, request_id=request_id, frame_id=header.frame_id, stamp=header.stamp)

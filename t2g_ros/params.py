@@ -155,10 +155,14 @@ GRASP_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("checkpoint_dir", "", "folder of trained checkpoints (empty: the shipped ones)", read_only=True),
     ParamSpec("device", "cpu", "torch device for inference", choices=("cpu", "cuda"), read_only=True),
     ParamSpec("num_grasps", _R.num_grasps, "grasps per request, ranked best first", bounds=(1, 256)),
-    ParamSpec("diffusion_steps", _R.diffusion_steps, "denoising steps (fewer: faster, coarser)", bounds=(1, 100)),
-    ParamSpec("opt_iterations", _R.opt_iterations, "contact optimisation iterations (0: none)", bounds=(0, 1000)),
+    ParamSpec("preset", _R.preset, "pipeline settings: fast (few DDIM steps, optimisation that stops when "
+              "converged) or paper (DDPM over T = 100 steps, 200 iterations)", choices=("fast", "paper")),
+    ParamSpec("diffusion_steps", _R.diffusion_steps, "denoising steps (0: the preset's; fewer: faster, coarser)",
+              bounds=(0, 100)),
+    ParamSpec("opt_iterations", _R.opt_iterations, "contact optimisation iterations (-1: the preset's; 0: none)",
+              bounds=(-1, 1000)),
     ParamSpec("candidates_per_grasp", _R.candidates_per_grasp, "grasps optimised per grasp published; the best "
-              "are kept (1: fastest)", bounds=(1, 8)),
+              "are kept (0: the preset's; 1: fastest)", bounds=(0, 8)),
     ParamSpec("seed", _R.seed, "random seed of each request (-1: a new random one each time)",
               bounds=(-1, 2**31 - 1)),
     ParamSpec("cloud_qos", "sensor_data", "QoS of the object_cloud subscription (best effort or reliable)",
