@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test test-slow bench clean
+.PHONY: install demo test test-random test-slow bench clean
 
 install: $(STAMP)
 
@@ -21,6 +21,12 @@ demo: install
 
 test: install
 	$(BIN)/python -m pytest -q -p no:cacheprovider -p no:randomly
+
+# The suite in random order (pytest-randomly); it prints its seed, and SEED=N repeats an order.
+SEED ?= $(shell python3 -c "import random; print(random.randrange(10**6))")
+test-random: install
+	@echo "random order, seed $(SEED); repeat with: make test-random SEED=$(SEED)"
+	$(BIN)/python -m pytest -q -p no:cacheprovider -p randomly --randomly-seed=$(SEED)
 
 test-slow: install
 	$(BIN)/python -m pytest -q -p no:cacheprovider -m slow

@@ -17,7 +17,8 @@ def preset_data_dir(preset: EvalPreset, data_dir: str | os.PathLike | None = Non
     ``data_dir``, else ``$T2G_DATA``, must hold a built dataset (InputError
     otherwise). Without either, the preset's ``data_dir`` is used; when it
     holds no dataset and the preset names a ``data_build``, that build
-    preset is built there first (resumable, with a progress bar unless
+    preset is built there first, restored from its shipped grasp bank when
+    there is one (``t2g_core.data.bank``; resumable, with a progress bar unless
     ``progress`` is False) and a line on ``log`` (default stderr) says where.
     """
     log = log or sys.stderr
@@ -26,12 +27,14 @@ def preset_data_dir(preset: EvalPreset, data_dir: str | os.PathLike | None = Non
         return resolve_data_dir(named)
     folder = Path(preset.data_dir)
     if preset.data_build is not None and not (folder / "test.npz").is_file():
+        from t2g_core.data.bank import shipped_bank
         from t2g_core.data.build import build_dataset
         from t2g_core.data.presets import get_preset
 
         print(f"eval preset {preset.name}: no dataset at {folder}; building the {preset.data_build!r} "
               f"data preset there first (once; a few minutes)", file=log, flush=True)
-        manifest = build_dataset(get_preset(preset.data_build), folder, workers=workers, progress=progress)
+        manifest = build_dataset(get_preset(preset.data_build), folder, workers=workers, progress=progress,
+                                 bank=shipped_bank(preset.data_build))
         grasps = sum(c["grasps"] for c in manifest["counts"].values())
         print(f"built {folder}: {grasps} grasps in {manifest['timing']['wall_time_s']:.0f} s "
               f"(rebuild: t2g data build --preset {preset.data_build} --out {folder})", file=log, flush=True)
