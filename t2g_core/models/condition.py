@@ -66,3 +66,20 @@ class ConditionEncoder(nn.Module):
         elif feats.shape[0] != text.tokens.shape[0]:
             raise ValueError(f"{feats.shape[0]} clouds for {text.tokens.shape[0]} prompts: pass cloud_index")
         return self.fusion(feats, self.text_proj(text.tokens), text.mask), levels
+
+
+class Conditioned(nn.Module):
+    """A grasp model conditioned on cloud-and-text tokens of its ``self.condition`` (a ConditionEncoder)."""
+
+    condition: ConditionEncoder
+
+    def encode(
+        self,
+        points: torch.Tensor,
+        text: TextBatch,
+        *,
+        normals: torch.Tensor | None = None,
+        cloud_index: torch.Tensor | None = None,
+    ) -> torch.Tensor:
+        """Condition tokens (P, M, C) for centred clouds (C, N, 3) m and P prompts (see ``ConditionEncoder``)."""
+        return self.condition(points, text, normals=normals, cloud_index=cloud_index)[0]

@@ -14,9 +14,8 @@ from torch import nn
 
 from t2g_core.domain.schema import GRASP_DIM
 from t2g_core.models.blocks import GraspHead, GraspTokens, GraspTransformer, TransformerConfig, condition_index
-from t2g_core.models.condition import ConditionConfig, ConditionEncoder
+from t2g_core.models.condition import ConditionConfig, ConditionEncoder, Conditioned
 from t2g_core.models.grasp_codec import GraspNormalizer
-from t2g_core.models.text_encoder import TextBatch
 
 
 @dataclass
@@ -31,7 +30,7 @@ class GraspCVAEConfig:
     canonical_frame: bool = False  # cloud and grasps in the cloud's canonical frame (models.canonical)
 
 
-class GraspCVAE(nn.Module):
+class GraspCVAE(Conditioned):
     kind = "vae"
 
     def __init__(self, cfg: GraspCVAEConfig, normalizer: GraspNormalizer | None = None):
@@ -47,17 +46,6 @@ class GraspCVAE(nn.Module):
         self.dec = GraspTransformer(cfg.decoder, vec_dim=cfg.latent_dim)
         self.head = GraspHead(GRASP_DIM, cfg.decoder)
         self.normalizer = normalizer or GraspNormalizer()
-
-    def encode(
-        self,
-        points: torch.Tensor,
-        text: TextBatch,
-        *,
-        normals: torch.Tensor | None = None,
-        cloud_index: torch.Tensor | None = None,
-    ) -> torch.Tensor:
-        """Condition tokens (P, M, C) for centred clouds (C, N, 3) m and B prompts (see ``ConditionEncoder``)."""
-        return self.condition(points, text, normals=normals, cloud_index=cloud_index)[0]
 
     def posterior(
         self, g: torch.Tensor, cond: torch.Tensor, cond_index: torch.Tensor | None = None

@@ -4,15 +4,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import torch
-from torch import nn
 
 from t2g_core.domain.schema import GRASP_DIM
 from t2g_core.models.blocks import TransformerConfig
-from t2g_core.models.condition import ConditionConfig, ConditionEncoder
+from t2g_core.models.condition import ConditionConfig, ConditionEncoder, Conditioned
 from t2g_core.models.diffusion.denoiser import Denoiser
 from t2g_core.models.diffusion.schedule import ScheduleConfig
 from t2g_core.models.grasp_codec import GraspNormalizer
-from t2g_core.models.text_encoder import TextBatch
 
 
 def default_denoiser() -> TransformerConfig:
@@ -28,7 +26,7 @@ class TextGraspDiffConfig:
     canonical_frame: bool = False  # cloud and grasps in the cloud's canonical frame (models.canonical)
 
 
-class TextGraspDiff(nn.Module):
+class TextGraspDiff(Conditioned):
     """The conditional DDPM's network. Grasps are normalised (``normalizer``) inside the model's space."""
 
     kind = "diffusion"
@@ -39,17 +37,6 @@ class TextGraspDiff(nn.Module):
         self.condition = ConditionEncoder(cfg.condition)
         self.denoiser = Denoiser(cfg.denoiser, GRASP_DIM)
         self.normalizer = normalizer or GraspNormalizer()
-
-    def encode(
-        self,
-        points: torch.Tensor,
-        text: TextBatch,
-        *,
-        normals: torch.Tensor | None = None,
-        cloud_index: torch.Tensor | None = None,
-    ) -> torch.Tensor:
-        """Condition tokens (P, M, C) for centred clouds (C, N, 3) m and P prompts (see ``ConditionEncoder``)."""
-        return self.condition(points, text, normals=normals, cloud_index=cloud_index)[0]
 
     def forward(
         self, g_t: torch.Tensor, t: torch.Tensor, cond: torch.Tensor, cond_index: torch.Tensor | None = None
