@@ -53,8 +53,8 @@ CONDITIONS: dict[str, Condition] = {
     "partial": Condition("template", partial=True, rotate=False, view_tag=1),
     "rotated": Condition("template", partial=False, rotate=True, view_tag=2),
 }
-# The models issue's acceptance figures (mean IoU); None: no target.
-TARGETS: dict[str, float | None] = {"template": 0.90, "heldout": 0.85, "partial": 0.80, "rotated": None}
+# The product's segmentation targets (mean IoU); None: no target.
+TARGETS: dict[str, float | None] = {"template": 0.90, "heldout": 0.85, "partial": 0.85, "rotated": None}
 _PROMPT_TAG, _SEED_TAG = 10, 11
 
 
