@@ -36,6 +36,8 @@ def preset_data_dir(preset: EvalPreset, data_dir: str | os.PathLike | None = Non
         manifest = build_dataset(get_preset(preset.data_build), folder, workers=workers, progress=progress,
                                  bank=shipped_bank(preset.data_build))
         grasps = sum(c["grasps"] for c in manifest["counts"].values())
-        print(f"built {folder}: {grasps} grasps in {manifest['timing']['wall_time_s']:.0f} s "
+        restored = manifest["timing"]["objects_restored_from_bank"]
+        how = f"{restored} objects restored from the shipped grasp bank, " if restored else ""
+        print(f"built {folder}: {grasps} grasps ({how}{manifest['timing']['wall_time_s']:.0f} s) "
               f"(rebuild: t2g data build --preset {preset.data_build} --out {folder})", file=log, flush=True)
     return resolve_data_dir(folder)
