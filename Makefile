@@ -20,7 +20,7 @@ demo: install
 	$(BIN)/t2g-ros-demo
 
 test: install
-	$(BIN)/python -m pytest -q -p no:cacheprovider -p no:randomly
+	$(BIN)/python -m pytest -q -p no:cacheprovider -p no:randomly --durations=15
 
 # The suite in random order (pytest-randomly); it prints its seed, and SEED=N repeats an order.
 SEED ?= $(shell python3 -c "import random; print(random.randrange(10**6))")
