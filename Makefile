@@ -23,7 +23,9 @@ test: install
 	$(BIN)/python -m pytest -q -p no:cacheprovider -p no:randomly --durations=15
 
 # The suite in random order (pytest-randomly); it prints its seed, and SEED=N repeats an order.
-SEED ?= $(shell python3 -c "import random; print(random.randrange(10**6))")
+ifndef SEED
+SEED := $(shell python3 -c "import random; print(random.randrange(10**6))")
+endif
 test-random: install
 	@echo "random order, seed $(SEED); repeat with: make test-random SEED=$(SEED)"
 	$(BIN)/python -m pytest -q -p no:cacheprovider -p randomly --randomly-seed=$(SEED)
