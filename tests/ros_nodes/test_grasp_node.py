@@ -1,5 +1,5 @@
 """t2g-grasp-node in its own process with the real pipeline; one process serves the whole module
-(tests run in file order; the last one stops it with SIGINT).
+in any test order (the SIGINT test stops a node of its own).
 
 The node subscribes clouds reliable here (``cloud_qos:=reliable``), so that
 no cloud is lost (a 10M-point cloud never arrives best effort); every cloud
@@ -8,12 +8,14 @@ with its prompt. t2g-launch's tests cover the default sensor-data QoS.
 """
 from __future__ import annotations
 
+import contextlib
 import itertools
 import math
 import os
 import re
 import signal
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -37,29 +39,41 @@ _stamps = itertools.count(100)
 PROMPT = "grasp the handle of the mug"
 
 
-@pytest.fixture(scope="module")
-def graph(ros, tmp_path_factory):
+@contextlib.contextmanager
+def _node_graph(ros, tmp: Path):
+    """A grasp node with this module's parameters, ready, and a probe matched to it."""
     assert ros.FAST["num_grasps"] == NUM
-    g = ros.Graph(tmp_path_factory.mktemp("grasp_node"))
+    g = ros.Graph(tmp)
     try:
         g.start("node", ros.module_cmd("t2g_ros.grasp_node", *ros.param_args({
             **ros.FAST, **TIMING, "default_frame_id": DEFAULT_FRAME, "cloud_qos": "reliable"})))
         g.wait_for_log("node", "ready", timeout=180)
-        yield g
+        p = ros.Probe(g.domain_id, reliable_clouds=True)
+        try:
+            p.wait_matched(("object_cloud", "grasp_prompt"),
+                           ("/grasps/result", "/grasps/status", "/grasps/joint_states", "/grasps/poses",
+                            "/grasps/markers"), (NODE,))
+            yield g, p
+        finally:
+            p.close()
     finally:
         g.close()
 
 
 @pytest.fixture(scope="module")
-def probe(ros, graph):
-    p = ros.Probe(graph.domain_id, reliable_clouds=True)
-    try:
-        p.wait_matched(("object_cloud", "grasp_prompt"),
-                       ("/grasps/result", "/grasps/status", "/grasps/joint_states", "/grasps/poses", "/grasps/markers"),
-                       (NODE,))
-        yield p
-    finally:
-        p.close()
+def _served(ros, tmp_path_factory):
+    with _node_graph(ros, tmp_path_factory.mktemp("grasp_node")) as pair:
+        yield pair
+
+
+@pytest.fixture(scope="module")
+def graph(_served):
+    return _served[0]
+
+
+@pytest.fixture(scope="module")
+def probe(_served):
+    return _served[1]
 
 
 def _cloud(points, frame_id: str = "cam_optical", fields: list[PointField] | None = None):
@@ -270,8 +284,12 @@ def test_serves_on_after_its_inference_process_is_killed(graph, probe, object_po
     assert restarted != child and pid_alive(restarted)  # the log names the new process
 
 
-def test_sigint_during_a_request_stops_the_node_and_its_inference_process(graph, probe, object_points,
-                                                                          pid_alive):
+def test_sigint_during_a_request_stops_the_node_and_its_inference_process(ros, tmp_path, object_points, pid_alive):
+    with _node_graph(ros, tmp_path) as (graph, probe):  # its own node: stopping it ends the test
+        _sigint_during_a_request(graph, probe, object_points, pid_alive)
+
+
+def _sigint_during_a_request(graph, probe, object_points, pid_alive) -> None:
     child = int(re.findall(r"by inference process (\d+)", graph.log("node"))[-1])
     assert probe.set_params(NODE, {"num_grasps": 64, "opt_iterations": 1000})[0].successful  # a long request
     probe.send_cloud(_cloud(object_points["mug"]))

@@ -72,20 +72,30 @@ def _dead_url() -> str:
     return f"http://127.0.0.1:{port}/v1"
 
 
+def _start_launch(ros, g) -> None:
+    """``t2g-launch`` (grasp node and task node in one process) with PARAMS_FILE, until both are ready."""
+    params = g.tmp / "params.yaml"
+    params.write_text(PARAMS_FILE)
+    g.start("launch", ros.module_cmd("t2g_ros.launch_all", "--params-file", str(params)))
+    g.wait_for_log("launch", "ready: waiting for tasks")
+    g.wait_for_log("launch", "ready: waiting for clouds", timeout=180)
+
+
+def _start_llm(ros, g, chat_server: str) -> None:
+    """A task node in /llm on the OpenAI back end of the fake chat server, until it is ready."""
+    g.start("llm", ros.module_cmd(
+        "t2g_ros.task_node", "-r", "__ns:=/llm", *ros.param_args({
+            "backend": "openai", "base_url": chat_server, "model": "fake-model",
+            "timeout_s": LLM_TIMEOUT_S, "retries": 0})))
+    g.wait_for_log("llm", "ready")
+
+
 @pytest.fixture(scope="module")
 def graph(ros, tmp_path_factory, chat_server):
     g = ros.Graph(tmp_path_factory.mktemp("task_node"))
-    params = g.tmp / "params.yaml"
-    params.write_text(PARAMS_FILE)
     try:
-        g.start("launch", ros.module_cmd("t2g_ros.launch_all", "--params-file", str(params)))
-        g.start("llm", ros.module_cmd(
-            "t2g_ros.task_node", "-r", "__ns:=/llm", *ros.param_args({
-                "backend": "openai", "base_url": chat_server, "model": "fake-model",
-                "timeout_s": LLM_TIMEOUT_S, "retries": 0})))
-        g.wait_for_log("llm", "ready")
-        g.wait_for_log("launch", "ready: waiting for tasks")
-        g.wait_for_log("launch", "ready: waiting for clouds", timeout=180)
+        _start_llm(ros, g, chat_server)
+        _start_launch(ros, g)
         yield g
     finally:
         g.close()
@@ -220,6 +230,14 @@ def test_a_dead_endpoint_degrades_to_offline_with_a_warning(probe, chat_server):
 
 
 @pytest.mark.parametrize("name,sig", [("llm", signal.SIGINT), ("launch", signal.SIGTERM)])
-def test_signals_stop_the_nodes_cleanly(graph, probe, name, sig):
-    assert graph.stop(name, sig) == 0
-    assert "Traceback" not in graph.log(name)
+def test_signals_stop_the_nodes_cleanly(ros, tmp_path, chat_server, name, sig):
+    g = ros.Graph(tmp_path)  # processes of its own: the module's keep serving, in any test order
+    try:
+        if name == "llm":
+            _start_llm(ros, g, chat_server)
+        else:
+            _start_launch(ros, g)
+        assert g.stop(name, sig) == 0
+        assert "Traceback" not in g.log(name)
+    finally:
+        g.close()
