@@ -28,7 +28,7 @@ from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.gripper.config import GripperConfig
 from t2g_core.metrics.convex_decomposition import VHACD_RESOLUTION, ConvexDecomposition
-from t2g_core.metrics.mass import object_mass_kg
+from t2g_core.metrics.mass import checked_mass_kg, object_mass_kg
 from t2g_core.metrics.object_cache import ObjectCache, cache_or_temporary
 from t2g_core.metrics.simulation import GRAVITY_M_S2, SOLVER_ITERATIONS, TIME_STEP_S, _gravity
 
@@ -150,8 +150,8 @@ def gripper_hold(
     widths = np.asarray(widths, dtype=np.float64).reshape(-1)
     if poses.ndim != 3 or poses.shape[1:] != (4, 4) or len(poses) != len(widths):
         raise InputError(f"poses must be (G, 4, 4) and widths (G,), got {poses.shape} and {widths.shape}")
-    if mass_kg is not None and not (math.isfinite(mass_kg) and mass_kg > 0):
-        raise InputError(f"mass_kg must be a positive number of kilograms, got {mass_kg!r}")
+    if mass_kg is not None:
+        mass_kg = checked_mass_kg(mass_kg)
     gravity = _gravity(gravity_dir)
     out = np.zeros(len(poses), dtype=bool)
     runnable = np.isfinite(poses).all(axis=(1, 2)) & np.isfinite(widths) & (widths <= config.max_width) \

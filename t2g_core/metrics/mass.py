@@ -40,6 +40,13 @@ DENSITY_KG_M3: dict[str, tuple[float, str]] = {
 DEFAULT_DENSITY_KG_M3 = 500.0  # another household object: plastic, wood or ceramic with hollows
 
 
+def checked_mass_kg(mass_kg: float) -> float:
+    """``mass_kg`` as a float; InputError unless it is a finite positive number of kilograms."""
+    if not (np.isfinite(mass_kg) and mass_kg > 0):
+        raise InputError(f"mass_kg must be a positive number of kilograms, got {mass_kg!r}")
+    return float(mass_kg)
+
+
 def object_mass_kg(mesh: PartMesh, *, density_kg_m3: float | None = None, cache: ObjectCache | None = None) -> float:
     """Mass (kg) of a watertight object mesh (metres): its volume times ``density_kg_m3`` (default:
     its category's, ``DENSITY_KG_M3``, else ``DEFAULT_DENSITY_KG_M3``), clamped to ``MASS_RANGE_KG``."""

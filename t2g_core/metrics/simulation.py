@@ -21,6 +21,7 @@ from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.metrics import validation
 from t2g_core.metrics.convex_decomposition import VHACD_RESOLUTION, ConvexDecomposition
+from t2g_core.metrics.mass import checked_mass_kg
 from t2g_core.metrics.object_cache import ObjectCache, cache_or_temporary
 
 TIME_STEP_S = 1.0 / 240.0
@@ -116,8 +117,7 @@ def simulation_displacement_cm(
     mass_kg: the object's mass; the protocol's 1 kg unless a caller (the
     ground-truth filter) simulates a realistic mass.
     """
-    if not (math.isfinite(mass_kg) and mass_kg > 0):
-        raise InputError(f"mass_kg must be a positive number of kilograms, got {mass_kg!r}")
+    mass_kg = checked_mass_kg(mass_kg)
     verts = validation.hand_vertices(hand_verts)
     faces = validation.hand_faces(hand_faces, verts.shape[1], closed=False)
     gravity = _gravity(gravity_dir)
