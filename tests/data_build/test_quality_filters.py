@@ -15,7 +15,13 @@ from t2g_core.domain.npz_io import load_npz
 from t2g_core.domain.schema import SLICES
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.geometry.sampling import sample_surface
-from t2g_core.metrics import ObjectCache, contact_part_labels, penetration_depth_cm, vertices_in_contact
+from t2g_core.metrics import (
+    ObjectCache,
+    contact_part_labels,
+    penetration_depth_cm,
+    simulation_displacement_cm,
+    vertices_in_contact,
+)
 import pytest
 
 
@@ -56,8 +62,14 @@ def _judge(hand, hands, mesh, part, t, points, normals, labels):
 def test_filters_keep_a_good_grasp_and_reject_a_floating_hand(built, hand):
     out, _ = built
     d, mesh = _data(out)
-    g = int(np.flatnonzero(d["g_type"] != "hook")[0])
-    good = _verts(hand, d["g_vec"][[g]])[0]
+    # The steadiest kept grasp: the simulation is chaotic near the limit (a kept grasp skinned
+    # alone instead of in a batch can move centimetres more), so take the one with most margin.
+    rows = np.flatnonzero(d["g_type"] != "hook")
+    skins = _verts(hand, d["g_vec"][rows])
+    with ObjectCache() as cache:
+        sd = simulation_displacement_cm(skins, hand.faces_np, mesh, cache=cache, mass_kg=object_mass_kg(mesh))
+    g = int(rows[np.argmin(sd)])
+    good = skins[np.argmin(sd)]
     away = good.mean(0) / np.linalg.norm(good.mean(0))  # the object is centred at 0
     v = _judge(hand, np.stack([good, good + 0.10 * away]), mesh, d["g_intended_part"][g],
                GRASP_TYPES[str(d["g_type"][g])], d["obj_points"][0], d["obj_normals"][0], d["obj_labels"][0])

@@ -88,3 +88,42 @@ def test_npz_files_are_byte_reproducible_and_refuse_pickles(tmp_path):
     assert np.array_equal(back["a"], arrays["a"]) and list(back["b"]) == ["x", "yz"]
     with pytest.raises(ValueError):
         save_npz(tmp_path / "bad.npz", {"o": np.array([{"k": 1}], dtype=object)})
+
+
+def test_the_energy_keeps_the_back_of_the_hand_off_the_object(kit):
+    """The dorsal term: a flat hand lying on a box with its back costs more than with its palm."""
+    from t2g_core.data.grasps.energy import EnergyWeights, grasp_energy
+    from t2g_core.data.grasps.init import batch_spec
+    from t2g_core.data.grasps.scene import object_scene
+    from t2g_core.data.grasps.types import GRASP_TYPES
+    from t2g_core.geometry.part_mesh import PartMesh
+    from t2g_core.geometry.sampling import sample_surface
+    from t2g_core.hand.regions import palm_normal
+
+    assert not kit.palmar[kit.subset.ids.numpy()[kit.dorsal_rows.numpy()]].any()
+    assert 0 < len(kit.dorsal_rows) < len(kit.subset.ids)
+    box = trimesh.creation.box((0.3, 0.3, 0.05))
+    mesh = PartMesh(box.vertices, box.faces, np.zeros(len(box.faces), np.int64), ("body",), "box")
+    surf = sample_surface(mesh, 4096, seed=0)
+    scene = object_scene(mesh, surf.points, surf.labels, 1, surf.points[:512], resolution=48)
+    q = torch.zeros(2, 17)
+    betas = torch.zeros(2, 10)
+    local = pose_world(kit, q, betas, torch.eye(3).expand(2, 3, 3), torch.zeros(2, 3), torch.zeros(2, 3))
+    palm = torch.as_tensor(palm_normal(kit.hand(torch.zeros(1, 48)).joints[0, :16].detach().numpy()),
+                           dtype=torch.float32)
+    # Turn each hand so its palm faces down (-z) or up (+z), then lay its lowest skin 1 mm above the top.
+    rots = []
+    for target in (torch.tensor([0.0, 0.0, -1.0]), torch.tensor([0.0, 0.0, 1.0])):
+        axis = torch.linalg.cross(palm, target)
+        angle = torch.atan2(axis.norm(), palm @ target)
+        rots.append(batch_rodrigues((axis / axis.norm() * angle)[None])[0])
+    rot = torch.stack(rots)
+    centre = local.vertices.mean(1)
+    world = pose_world(kit, q, betas, rot, centre, torch.zeros(2, 3))
+    lift = 0.025 + 0.001 - world.vertices[..., 2].amin(1)
+    world = pose_world(kit, q, betas, rot, centre, torch.stack([torch.zeros(2), torch.zeros(2), lift], 1))
+    spec = batch_spec(kit, np.zeros(2, dtype=np.int64), [GRASP_TYPES["power_large"]] * 2)
+    terms = grasp_energy(kit, scene, spec, world, q, torch.as_tensor(surf.points[None, :192], dtype=torch.float32).expand(2, -1, -1),
+                         torch.zeros(2), EnergyWeights())
+    palm_down, back_down = terms["dorsal"].tolist()
+    assert back_down > 10 * max(palm_down, 1e-6)

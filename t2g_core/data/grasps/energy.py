@@ -16,6 +16,9 @@
 - others: summed closeness (m) of skin vertices to the object's other parts
   within ``LABEL_MARGIN_M`` (the contact labeller names the part with most
   contacts, so a grasp aimed at a handle should not rest on the body);
+- dorsal: summed closeness (m) of the back of the hand, nails and knuckles
+  (``HandKit.dorsal_rows``) to the object within ``DORSAL_MARGIN_M``: people
+  touch with the palmar side, and the filters demand it;
 - inside: object surface points inside the finger and palm spheres (summed
   overlap, m), which catches thin parts slipping between skin vertices;
 - self: the hand's self-collision loss (m^2);
@@ -33,6 +36,7 @@ from t2g_core.hand.subset import SubsetOutput
 
 CLOSE_M = 0.01  # alignment counts fully within about this distance
 LABEL_MARGIN_M = 0.008  # a little beyond the labeller's 5 mm contact distance
+DORSAL_MARGIN_M = 0.004  # twice the filters' 2 mm touch distance
 TORQUE_SCALE_M = 0.05
 NORMAL_STEP_M = 0.004  # about one SDF cell: smooth normals
 _STEPS = torch.cat([torch.eye(3), -torch.eye(3)]) * NORMAL_STEP_M  # (6, 3)
@@ -43,10 +47,11 @@ class EnergyWeights:
     """Weights of the terms (their units in the module doc)."""
 
     contact: float = 100.0
-    align: float = 1.0
+    align: float = 5.0
     closure: float = 1.0
     penetration: float = 300.0
     others: float = 20.0
+    dorsal: float = 30.0
     inside: float = 300.0
     self: float = 1.0e4
     prior: float = 0.5
@@ -116,6 +121,7 @@ def grasp_energy(kit: HandKit, scene: ObjectScene, spec: BatchSpec, world: Subse
 
     terms["penetration"] = w.penetration * torch.relu(-fields[..., SDF]).sum(1)
     terms["others"] = w.others * torch.relu(LABEL_MARGIN_M - fields[..., REST]).sum(1)
+    terms["dorsal"] = w.dorsal * torch.relu(DORSAL_MARGIN_M - fields[:, kit.dorsal_rows, SDF]).sum(1)
 
     hand_out = world.as_hand_output()
     proxies = kit.hand.collision_proxies(hand_out)

@@ -32,6 +32,7 @@ TOUCH_M = 0.001
 BACK_OFF_M = 0.003
 BETA_STD, BETA_CLIP = 0.6, 1.5
 WRAPPING = ("power_small", "power_large", "hook")  # fingers cross the part's long axis
+PALM_PULL = 4.0  # contact weight of the palm in power grasps
 PRIOR_BASE, PRIOR_IDLE = 0.2, 2.0  # prior weights: fingers in the grasp / fingers not in it
 # Parameters that close the hand (bends, and the thumb's swing across the palm): scaled by start_curl.
 _CLOSING = np.array([p.endswith(("_mcp", "_pip", "_ip")) or p in ("thumb_spread", "thumb_cmc") for p in PARAMS])
@@ -52,6 +53,8 @@ def batch_spec(kit: HandKit, parts: np.ndarray, types: list[GraspType]) -> Batch
     prior = torch.full((len(types), len(PARAMS)), PRIOR_BASE)
     for b, t in enumerate(types):
         active[b, [kit.group_index(g) for g in t.contacts]] = 1.0
+        if t.palm:
+            active[b, kit.group_index("palm")] = PALM_PULL
         idle = [i for i, p in enumerate(PARAMS) if p.split("_")[0] not in t.fingers]
         prior[b, idle] = PRIOR_IDLE
     return BatchSpec(

@@ -145,7 +145,9 @@ class HandKit:
     per-group minima); cand_group (G * M,) their group index;
     palm_pairs (12, 2) joint pairs and palm_fraction (12,), palm_radius (12,)
     m of the palm spheres; q_lower/q_upper (17,) rad; local_palm/local_fingers
-    (3,) palm normal and wrist-to-middle-MCP direction at rest.
+    (3,) palm normal and wrist-to-middle-MCP direction at rest; palmar (V,) bool the palmar-side
+    vertices (``palmar_vertex_mask``); dorsal_rows: subset rows of the other ones (back of the
+    hand, nails, knuckles).
     """
 
     hand: torch.nn.Module
@@ -161,6 +163,7 @@ class HandKit:
     local_palm: np.ndarray
     local_fingers: np.ndarray
     palmar: np.ndarray
+    dorsal_rows: torch.Tensor
 
     def group_index(self, name: str) -> int:
         return self.groups.index(name)
@@ -205,4 +208,5 @@ def hand_kit(hand: torch.nn.Module) -> HandKit:
         palm_pairs=torch.as_tensor(pairs), palm_fraction=torch.as_tensor(frac, dtype=torch.float32),
         palm_radius=torch.as_tensor(radius, dtype=torch.float32), q_lower=lower, q_upper=upper,
         local_palm=palm_normal(rest_j[:16]), local_fingers=fingers / np.linalg.norm(fingers), palmar=palmar,
+        dorsal_rows=torch.as_tensor(np.flatnonzero(~palmar[ids])),
     )

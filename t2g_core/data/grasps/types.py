@@ -81,7 +81,7 @@ GRASP_TYPES: dict[str, GraspType] = {
             {**_fingers(0.8, 0.95, (-0.05, 0.0, 0.05, 0.1)), **_thumb(0.5, 0.4, 0.6, 0.35, 0.35)},
             ("tip:thumb", "tip:index", "tip:middle", "tip:ring", "inner:index", "inner:middle",
              "inner:ring", "palm"),
-            ("thumb",) + FOUR, 3, palm=True,
+            ("thumb",) + FOUR, 3, start_curl=0.4, palm=True,
         ),
         GraspType(
             "pinch",
