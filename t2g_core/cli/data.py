@@ -37,6 +37,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bank = sub.add_parser("bank", help="write the grasp bank of a (possibly partial) build: grasps and seeds")
     bank.add_argument("data", help="dataset folder (its shards)")
     bank.add_argument("--out", required=True, help="bank file to write (.npz)")
+    bank.add_argument("--preset", default=None,
+                      help="the build's preset, for a build without manifest.json yet (running or interrupted)")
+    bank.add_argument("--seed", type=int, default=0, help="with --preset: the build's seed")
+    bank.add_argument("--hand", default="openhand", help="with --preset: the build's hand model")
     bank.set_defaults(func=_bank)
 
     show = sub.add_parser("show", help="PNG grid of ground-truth grasps: categories (rows) x parts (columns)")
@@ -82,8 +86,10 @@ def _build(args: argparse.Namespace) -> int:
 
 def _bank(args: argparse.Namespace) -> int:
     from t2g_core.data.bank import export_bank
+    from t2g_core.data.presets import get_preset
 
-    info = export_bank(args.data, args.out)
+    preset = get_preset(args.preset) if args.preset else None
+    info = export_bank(args.data, args.out, preset, seed=args.seed, hand=args.hand)
     print(f"wrote {info['bank']}: {info['objects']} objects, {info['grasps']} grasps, {info['bytes'] / 1e6:.2f} MB")
     return 0
 

@@ -37,10 +37,14 @@ def shipped_bank(preset: str) -> Path | None:
     return path if path.is_file() else None
 
 
-def export_bank(data_dir: str | Path, out: str | Path) -> dict:
+def export_bank(data_dir: str | Path, out: str | Path, preset: BuildPreset | None = None, seed: int = 0,
+                hand: str = "openhand") -> dict:
     """Write the bank of the shards in ``data_dir`` to ``out``; returns its summary.
 
     All shards must share one build key (one build); a partial build is fine.
+    The build's preset, seed and hand come from its manifest; a build still
+    running or interrupted has none yet, so name them (``preset``, ``seed``,
+    ``hand``), and the shards' key must be theirs.
     """
     paths = sorted((Path(data_dir) / "shards").glob("*.npz"))
     if not paths:
@@ -51,8 +55,17 @@ def export_bank(data_dir: str | Path, out: str | Path) -> dict:
         raise InputError(f"the shards of {data_dir} come from {len(keys)} builds; rebuild it before banking")
     manifest_path = Path(data_dir) / "manifest.json"
     manifest = json.loads(manifest_path.read_text()) if manifest_path.is_file() else {}
-    jobs = {j.obj_id: j for j in plan_jobs(BuildPreset(**manifest["preset_config"]))} \
-        if "preset_config" in manifest else {}
+    if preset is not None:
+        from t2g_core.data.build import dataset_build_key  # the build sits above the bank
+
+        if dataset_build_key(preset, seed, hand) not in keys:
+            raise InputError(f"the shards of {data_dir} were not built with preset {preset.name!r}, seed {seed} "
+                             f"and hand {hand!r} by this code")
+        manifest = {"preset": preset.name, "preset_config": preset.to_json(), "seed": seed, "hand": hand}
+    elif "preset_config" not in manifest:
+        raise InputError(f"{data_dir} has no manifest.json yet (a build still running or interrupted): "
+                         "name its --preset (and --seed, --hand if not the defaults)")
+    jobs = {j.obj_id: j for j in plan_jobs(BuildPreset(**manifest["preset_config"]))}
     missing = [s.obj_id for s in shards if s.obj_id not in jobs]
     if missing:
         raise InputError(f"{data_dir}/manifest.json does not plan {missing[:3]}...: run t2g data build there first")

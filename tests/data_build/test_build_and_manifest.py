@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from t2g_core.cli import main
+from t2g_core.data.bank import export_bank
 from t2g_core.data.build import build_dataset, build_object
 from t2g_core.data.plan import job_rng, plan_jobs
 from t2g_core.data.grasps.scene import hand_kit
@@ -141,9 +142,12 @@ def test_a_bank_restores_the_build_without_synthesis(built, small_preset, tmp_pa
     partial_dir = tmp_path / "partial"
     (partial_dir / "shards").mkdir(parents=True)
     shutil.copy(shard_path(out, first.obj_id), shard_path(partial_dir, first.obj_id))
-    shutil.copy(out / "manifest.json", partial_dir / "manifest.json")
-    export = main(["data", "bank", str(partial_dir), "--out", str(tmp_path / "partial.npz")])
-    assert export == 0
+    # an interrupted build has no manifest yet: the export asks for its preset and checks it
+    assert main(["data", "bank", str(partial_dir), "--out", str(tmp_path / "partial.npz")]) == 2
+    assert "--preset" in capsys.readouterr().err
+    with pytest.raises(InputError, match="not built with preset"):
+        export_bank(partial_dir, tmp_path / "partial.npz", small_preset, seed=4)
+    assert export_bank(partial_dir, tmp_path / "partial.npz", small_preset, seed=3)["objects"] == 1
     again = build_dataset(small_preset, tmp_path / "resumed", workers=0, seed=3, progress=False,
                           bank=tmp_path / "partial.npz")
     assert again["timing"]["objects_restored_from_bank"] == 1 and again["timing"]["objects_built"] == 1
