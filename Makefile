@@ -19,8 +19,11 @@ $(STAMP): requirements.txt pyproject.toml setup.py setup.cfg
 demo: install
 	$(BIN)/t2g-ros-demo
 
+# One pytest worker per core (pytest-xdist), each test file on one worker (module fixtures start once).
+TEST_WORKERS ?= 2
+
 test: install
-	$(BIN)/python -m pytest -q -p no:cacheprovider -p no:randomly --durations=15
+	$(BIN)/python -m pytest -q -p no:cacheprovider -p no:randomly --durations=15 -n $(TEST_WORKERS) --dist loadfile
 
 # The suite in random order (pytest-randomly); it prints its seed, and SEED=N repeats an order.
 ifndef SEED

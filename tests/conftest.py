@@ -8,6 +8,17 @@ import pytest
 from t2g_core.errors import InputError
 from t2g_core.pipeline.checkpoints import FILES, checkpoint_dir
 
+DOMAINS_PER_WORKER = 60
+
+
+def pytest_configure(config):
+    """ROS domain ids for this test process: parallel workers (pytest-xdist ``gwN``) get disjoint ranges,
+    read by the process graphs of the ROS and bag tests (``T2G_TEST_ROS_DOMAINS``, "lo:hi")."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")
+    index = int(worker[2:]) if worker[2:].isdigit() else 0
+    lo = 20 + DOMAINS_PER_WORKER * (index % 3)
+    os.environ["T2G_TEST_ROS_DOMAINS"] = f"{lo}:{lo + DOMAINS_PER_WORKER - 1}"
+
 
 @pytest.fixture(scope="session")
 def checkpoints():

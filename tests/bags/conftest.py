@@ -19,12 +19,18 @@ HERE = Path(__file__).parent
 T2G = [sys.executable, "-c", "from t2g_core.cli import main; raise SystemExit(main())"]
 
 
+def private_domain_id() -> int:
+    """A ROS domain id from this test process's range (``tests/conftest.py``: one per xdist worker)."""
+    lo, hi = map(int, os.environ.get("T2G_TEST_ROS_DOMAINS", "50:200").split(":"))
+    return random.SystemRandom().randint(lo, hi)
+
+
 class Graph:
     """Starts processes in one private ROS domain and cleans them up."""
 
     def __init__(self, tmp: Path):
         self.tmp = tmp
-        self.env = dict(os.environ, ROS_DOMAIN_ID=str(random.SystemRandom().randint(50, 200)), PYTHONUNBUFFERED="1")
+        self.env = dict(os.environ, ROS_DOMAIN_ID=str(private_domain_id()), PYTHONUNBUFFERED="1")
         self.env.pop("ROS_AUTOMATIC_DISCOVERY_RANGE", None)  # LOCALHOST discovery takes seconds
         self.procs: list[subprocess.Popen] = []
 

@@ -53,12 +53,18 @@ def param_args(values: dict[str, Any]) -> list[str]:
     return out
 
 
+def private_domain_id() -> int:
+    """A ROS domain id from this test process's range (``tests/conftest.py``: one per xdist worker)."""
+    lo, hi = map(int, os.environ.get("T2G_TEST_ROS_DOMAINS", "50:200").split(":"))
+    return random.SystemRandom().randint(lo, hi)
+
+
 class Graph:
     """Processes in one private ROS domain, cleaned up at the end."""
 
     def __init__(self, tmp: Path):
         self.tmp = tmp
-        self.domain_id = random.SystemRandom().randint(50, 200)
+        self.domain_id = private_domain_id()
         self.env = dict(os.environ, ROS_DOMAIN_ID=str(self.domain_id), PYTHONUNBUFFERED="1", OMP_NUM_THREADS="1")
         self.env.pop("ROS_AUTOMATIC_DISCOVERY_RANGE", None)
         self.procs: dict[str, subprocess.Popen] = {}
