@@ -104,10 +104,11 @@ def _summary(rows: list[dict]) -> dict:
     cpu = sum(r["cpu_s"] for r in rows)
     kept = sum(r["kept"] for r in rows)
     pd = [x for r in rows for x in r["pd_cm"]]
-    sd = [x for r in rows for x in r["sd_cm"]]
+    sd = [x for r in rows for x in r["sd_cm"]]  # NaN medians when nothing was kept
     return {"objects": len(rows), "candidates": sum(r["candidates"] for r in rows), "kept": kept,
             "core_s": cpu, "core_s_per_kept": cpu / kept if kept else float("inf"),
-            "pd_cm_median": float(np.median(pd)) if pd else None, "sd_cm_median": float(np.median(sd)) if sd else None}
+            "pd_cm_median": float(np.median(pd)) if pd else float("nan"),
+            "sd_cm_median": float(np.median(sd)) if sd else float("nan")}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -147,8 +148,8 @@ def main(argv: list[str] | None = None) -> int:
           f"{'PD cm':>6s} {'SD cm':>6s}")
     for tree, s in results.items():
         print(f"{tree[-40:]:40s} {s['objects']:7d} {s['candidates']:6d} {s['kept']:5d} {s['core_s']:8.1f} "
-              f"{s['core_s_per_kept']:11.3f} {s['pd_cm_median'] or float('nan'):6.3f} "
-              f"{s['sd_cm_median'] or float('nan'):6.3f}")
+              f"{s['core_s_per_kept']:11.3f} {s['pd_cm_median']:6.3f} "
+              f"{s['sd_cm_median']:6.3f}")
     mine = results[str(ROOT)]["core_s_per_kept"]
     for tree in trees[1:]:
         print(f"speed-up of this tree over {tree}: {results[str(tree)]['core_s_per_kept'] / mine:.2f}x per kept grasp")

@@ -61,8 +61,9 @@ class EnergyWeights:
 class BatchSpec:
     """What each hand of a batch aims at.
 
-    part: (B,) part index; active: (B, G) 1 for the contact groups its type
-    needs; closure: (B,) 1 where force closure applies; q_pre: (B, 17)
+    part: (B,) part index; active: (B, G) the contact weight of each group its
+    type needs, 0 for the others (1, the palm of power grasps ``init.PALM_PULL``;
+    it also weighs the contacts' centroid); closure: (B,) 1 where force closure applies; q_pre: (B, 17)
     pre-shapes; prior_weight: (B, 17) per-parameter prior weights; press:
     (B,) m, how far the contacts end up pressed into the surface.
     """
