@@ -16,7 +16,7 @@ epoch and item, and the speed-ups keep the arithmetic.
 A sample is one grasp (diffusion, vae) or one (cloud, part) item (segnet).
 
     .venv/bin/python scripts/bench_training.py --data data_cache/tiny --kinds diffusion vae \\
-        --epochs 3 --rounds 2 --baseline 9238494 [--json out.json]
+        --epochs 3 --rounds 2 --baseline 9238494 [--train-objects 50] [--threads 2] [--json out.json]
 """
 from __future__ import annotations
 
@@ -33,11 +33,46 @@ REPO = Path(__file__).resolve().parents[1]
 TRAIN_CLI = "import sys; from t2g_core.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
+OLD_GRASPS_PER_CLOUD = 4  # the baseline's only setting (it had no flag for it)
+
+
+def new_default_grasps_per_cloud() -> int:
+    """This tree's default grasps per cloud view (``TrainOptions``)."""
+    from t2g_core.training.trainer import TrainOptions
+
+    return TrainOptions.__dataclass_fields__["grasps_per_cloud"].default
+
+
 def export_tree(rev: str, dest: Path) -> Path:
     """``t2g_core`` of commit ``rev`` under ``dest`` (via git archive)."""
     dest.mkdir(parents=True, exist_ok=True)
     archive = subprocess.run(["git", "-C", str(REPO), "archive", rev, "t2g_core"], check=True, capture_output=True)
     subprocess.run(["tar", "-x", "-C", str(dest)], input=archive.stdout, check=True)
+    return dest
+
+
+def subset_data(data: Path, dest: Path, train_objects: int) -> Path:
+    """A copy of ``data`` whose train split keeps ``train_objects`` objects spread evenly over it
+    (with their grasps); the other splits and the manifest are copied as they are."""
+    import shutil
+
+    import numpy as np
+
+    from t2g_core.domain.npz_io import load_npz, save_npz
+
+    dest.mkdir(parents=True, exist_ok=True)
+    for f in data.iterdir():
+        if f.is_file() and f.name != "train.npz":
+            shutil.copy2(f, dest / f.name)
+    a = load_npz(data / "train.npz")
+    n = len(a["obj_ids"])
+    keep = np.unique(np.linspace(0, n - 1, min(train_objects, n)).round().astype(int))
+    new_index = np.full(n, -1)
+    new_index[keep] = np.arange(len(keep))
+    rows = np.flatnonzero(new_index[a["g_obj"]] >= 0)
+    out = {k: (v[keep] if k.startswith("obj_") else v[rows] if k.startswith("g_") else v) for k, v in a.items()}
+    out["g_obj"] = new_index[a["g_obj"][rows]].astype(a["g_obj"].dtype)
+    save_npz(dest / "train.npz", out)
     return dest
 
 
@@ -56,10 +91,13 @@ def samples_per_epoch(data: Path, kind: str, grasps_per_cloud: int) -> int:
 
 def run_once(label: str, cwd: Path, kind: str, args: argparse.Namespace, out: Path) -> dict:
     workers = args.new_workers if label == "new" and args.new_workers is not None else args.workers
+    per_cloud = (args.new_grasps_per_cloud or new_default_grasps_per_cloud()) if label == "new" else None
     cmd = [sys.executable, "-c", TRAIN_CLI, "train", kind, "--data", str(args.data.resolve()), "--out", str(out),
            "--epochs", str(args.epochs), "--seed", str(args.seed), "--workers", str(workers),
            "--batch-size", str(args.segnet_batch if kind == "segnet" else args.batch_size),
            "--partial-prob", str(args.partial_prob), "--text-style", args.text_style, "--no-progress"]
+    if per_cloud is not None and kind != "segnet":
+        cmd += ["--grasps-per-cloud", str(per_cloud)]
     env = dict(os.environ, OMP_NUM_THREADS=str(args.threads), MKL_NUM_THREADS=str(args.threads))
     env.pop("PYTHONPATH", None)  # the working directory decides which t2g_core runs
     t0 = time.perf_counter()
@@ -68,7 +106,10 @@ def run_once(label: str, cwd: Path, kind: str, args: argparse.Namespace, out: Pa
     if proc.returncode != 0:
         raise SystemExit(f"{label} {kind} failed ({proc.returncode}):\n{proc.stderr[-3000:]}")
     log = json.loads((out / "log.json").read_text())["epochs"]
+    per_cloud = per_cloud or OLD_GRASPS_PER_CLOUD
     return {"label": label, "kind": kind, "wall_s": wall, "epoch_s": sum(e["seconds"] for e in log),
+            "grasps_per_cloud": None if kind == "segnet" else per_cloud,
+            "samples": samples_per_epoch(args.data, kind, per_cloud) * args.epochs,
             "step_s": sum(e["steps"] * e["step_s"] for e in log),
             "train_loss": [e["train_loss"] for e in log], "val_loss": [e.get("val_loss") for e in log]}
 
@@ -86,22 +127,28 @@ def main() -> int:
     ap.add_argument("--segnet-batch", type=int, default=16)
     ap.add_argument("--workers", type=int, default=0, help="DataLoader workers of both")
     ap.add_argument("--new-workers", type=int, default=None, help="DataLoader workers of the new run (default --workers)")
+    ap.add_argument("--new-grasps-per-cloud", type=int, default=None,
+                    help="grasps per cloud view of the new run (default: this tree's TrainOptions; the old run: 4)")
     ap.add_argument("--threads", type=int, default=1, help="torch threads of both (OMP_NUM_THREADS)")
     ap.add_argument("--partial-prob", type=float, default=0.25)
     ap.add_argument("--text-style", default="mixed")
+    ap.add_argument("--train-objects", type=int, default=None,
+                    help="train on this many of the data's train objects (spread evenly), e.g. 50 of the default build")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
 
     rows = []
     with tempfile.TemporaryDirectory(prefix="bench_training_") as tmp:
         old_tree = export_tree(args.baseline, Path(tmp) / "old")
+        if args.train_objects:
+            args.data = subset_data(args.data.resolve(), Path(tmp) / "data", args.train_objects)
         for kind in args.kinds:
             data = args.segnet_data if kind == "segnet" and args.segnet_data else args.data
             run_args = argparse.Namespace(**{**vars(args), "data": data})
-            n = samples_per_epoch(data, kind, 4) * args.epochs
             for r in range(args.rounds):
                 for label, cwd in (("old", old_tree), ("new", REPO)):
                     row = run_once(label, cwd, kind, run_args, Path(tmp) / f"{kind}_{label}_{r}")
+                    n = row["samples"]
                     row.update(round=r, samples=n, samples_per_s=n / row["epoch_s"], end_to_end_per_s=n / row["wall_s"],
                                step_samples_per_s=n / row["step_s"])
                     rows.append(row)

@@ -18,7 +18,8 @@ class PerGrasp:
     pd_cm, siv_cm3, sd_cm (G,) float; pred_parts / target_parts (G,) int part
     indices (-1: no contact); in_contact (G,) bool; joints (G, 21, 3) m;
     gripper_valid (G,) bool: a valid gripper grasp closing on the named part (by the dataset's
-    labels); gripper_held (G,) bool: that gripper grasp held the object in the gripper simulation.
+    labels); gripper_held (G,) bool: that gripper grasp held the object in the gripper simulation;
+    object_ids (G,) str: the object of each grasp; part_keys (G,) str: "category/part" it was asked for.
     """
 
     pd_cm: np.ndarray
@@ -30,6 +31,8 @@ class PerGrasp:
     joints: np.ndarray
     gripper_valid: np.ndarray
     gripper_held: np.ndarray
+    object_ids: np.ndarray
+    part_keys: np.ndarray
 
     def __len__(self) -> int:
         return len(self.pd_cm)
@@ -47,17 +50,20 @@ def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_
     surface points (the rule that labelled the training grasps). Gripper grasps come from the
     hands on those labelled points (``t2g_core.gripper``) and are held or not by
     ``metrics.gripper_hold`` at the object's mass, gravity along -z."""
-    valid, held = gripper_checks(vertices, joints, target_parts, obj, cache)
+    targets = np.asarray(target_parts, dtype=np.int64)
+    valid, held = gripper_checks(vertices, joints, targets, obj, cache)
     return PerGrasp(
         pd_cm=metrics.penetration_depth_cm(vertices, obj.mesh, cache=cache),
         siv_cm3=metrics.solid_intersection_volume_cm3(vertices, faces, obj.mesh, cache=cache),
         sd_cm=metrics.simulation_displacement_cm(vertices, faces, obj.mesh, cache=cache),
         pred_parts=metrics.contact_part_labels(vertices, faces, obj.mesh, obj.points, obj.labels),
-        target_parts=np.asarray(target_parts, dtype=np.int64),
+        target_parts=targets,
         in_contact=metrics.grasp_in_contact(vertices, obj.mesh, cache=cache),
         joints=np.asarray(joints, dtype=np.float64),
         gripper_valid=valid,
         gripper_held=held,
+        object_ids=np.full(len(targets), obj.obj_id, dtype=object),
+        part_keys=np.array([f"{obj.category}/{obj.part_names[int(t)]}" for t in targets], dtype=object),
     )
 
 
@@ -85,12 +91,17 @@ def null_row() -> dict[str, None | int]:
     return {key: (0 if key == "n_grasps" else None) for key in metrics.ROW_KEYS}
 
 
-def row_of(per_grasp: PerGrasp | None) -> dict[str, float | int | None]:
-    """The ``t2g eval`` row (``metrics.ROW_KEYS``) of pooled per-grasp metrics; a null row when there are none."""
+def row_of(per_grasp: PerGrasp | None, requested: int | None = None) -> dict[str, float | int | dict | None]:
+    """The ``t2g eval`` row (``metrics.ROW_KEYS``) of pooled per-grasp metrics; a null row when there are none.
+    requested: grasps the row asked for (its ``answered`` share); None for the ground truth."""
     if per_grasp is None or len(per_grasp) == 0:
-        return null_row()
+        row = null_row()
+        if requested:
+            row["answered"] = 0.0
+        return row
     return metrics.summarise(
         pd_cm=per_grasp.pd_cm, siv_cm3=per_grasp.siv_cm3, sd_cm=per_grasp.sd_cm, joints=per_grasp.joints,
         pred_parts=per_grasp.pred_parts, target_parts=per_grasp.target_parts, in_contact=per_grasp.in_contact,
         gripper_valid=per_grasp.gripper_valid, gripper_held=per_grasp.gripper_held,
+        object_ids=per_grasp.object_ids, part_keys=per_grasp.part_keys, requested=requested,
     )

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from t2g_core.eval.rows import TABLES
 from t2g_core.metrics.diversity import NUM_CLUSTERS as DIVERSITY_CLUSTERS
+from t2g_core.metrics.diversity import OBJECT_CLUSTERS
 
 # (header, how a row's values print) per column; SD prints as mean +- std.
 COLUMNS = (
@@ -11,7 +12,10 @@ COLUMNS = (
     ("SD (cm)", lambda r: "-" if r["sd_cm_mean"] is None else f"{r['sd_cm_mean']:.2f} ± {r['sd_cm_std']:.2f}"),
     ("entropy", lambda r: _num(r["entropy"], 2)),
     ("cluster size (cm)", lambda r: _num(r["cluster_size_cm"], 2)),
+    ("entropy / object", lambda r: _num(r.get("entropy_per_object"), 2)),
+    ("cluster size / object (cm)", lambda r: _num(r.get("cluster_size_per_object_cm"), 2)),
     ("part acc (%)", lambda r: _num(r["part_acc"], 1)),
+    ("answered (%)", lambda r: _num(r.get("answered"), 1)),
     ("contact (%)", lambda r: _num(r["contact_ratio"], 1)),
     ("gripper valid (%)", lambda r: _num(r.get("gripper_valid"), 1)),
     ("gripper success (%)", lambda r: _num(r.get("gripper_success"), 1)),
@@ -34,6 +38,18 @@ def table(rows: dict[str, dict], names: tuple[str, ...]) -> str:
     return "\n".join(lines)
 
 
+def part_table(rows: dict[str, dict]) -> str | None:
+    """Markdown of part accuracy (%) per named part (columns "category/part") for the rows that have it."""
+    have = {n: r["part_acc_by_part"] for n, r in rows.items() if r.get("part_acc_by_part")}
+    if not have:
+        return None
+    keys = sorted({k for by_part in have.values() for k in by_part})
+    lines = ["| row | " + " | ".join(keys) + " |", "|---|" + "---:|" * len(keys)]
+    for name, by_part in have.items():
+        lines.append(f"| {name} | " + " | ".join(_num(by_part.get(k), 1) for k in keys) + " |")
+    return "\n".join(lines)
+
+
 def markdown(result_json: dict) -> str:
     """The whole report of a ``t2g eval`` JSON object ({"preset", "rows", "meta"})."""
     rows, meta = result_json["rows"], result_json.get("meta", {})
@@ -46,6 +62,9 @@ def markdown(result_json: dict) -> str:
     for title, names in TABLES:
         if any(r == n or r.startswith(n + "@") for n in names for r in rows):
             out += [f"## {title}", "", table(rows, names), ""]
+    parts = part_table(rows)
+    if parts:
+        out += ["## Part accuracy per named part (%)", "", parts, ""]
     notes = dict(meta.get("notes", {}))
     for name, info in meta.get("rows", {}).items():
         if info.get("same_as"):
@@ -59,6 +78,9 @@ def markdown(result_json: dict) -> str:
     if pooled and min(pooled) < 3 * DIVERSITY_CLUSTERS:
         notes["diversity"] = (f"entropy and cluster size cluster the pooled grasps into {DIVERSITY_CLUSTERS} "
                               f"groups; with fewer than {3 * DIVERSITY_CLUSTERS} grasps in a row they say little")
+    if any(r.get("entropy_per_object") is not None for r in rows.values()):
+        notes.setdefault("diversity per object", f"each object's grasps clustered alone into {OBJECT_CLUSTERS} "
+                                                 f"groups (entropy at most ln {OBJECT_CLUSTERS} = 1.61), averaged")
     if notes:
         out += ["Notes:", ""] + [f"- {k}: {v}" for k, v in notes.items()] + [""]
     return "\n".join(out)

@@ -15,6 +15,8 @@ import numpy as np
 from t2g_core.domain import taxonomy
 from t2g_core.geometry import views
 from t2g_core.domain.schema import SPLITS
+from t2g_core.errors import InputError
+from t2g_core.eval.free_prompts import sample_free_prompt
 from t2g_core.eval.objects import EvalObject
 from t2g_core.geometry.sampling import sample_surface
 from t2g_core.text.paraphrase import sample_prompt
@@ -66,11 +68,17 @@ def input_view(obj: EvalObject, kind: str, split: str, seed: int, num_points: in
 
 
 def prompt_for(obj: EvalObject, part: int, style: str, seed: int, split: str) -> str:
-    """The prompt naming part ``part`` of ``obj``: the template, or a held-out phrasing (style "heldout")."""
+    """The prompt naming part ``part`` of ``obj`` in ``style`` (``rows.PROMPT_STYLES``): the template,
+    a held-out paraphrase of the bank ("heldout") or a hand-written free phrasing ("free")."""
     name = obj.part_names[part]
     if style == "template":
         return taxonomy.template_prompt(obj.category, name)
-    return sample_prompt(obj.category, name, style="heldout", rng=_rng(seed, split, obj, _PROMPT_TAG, part))
+    rng = _rng(seed, split, obj, _PROMPT_TAG, part)
+    if style == "free":
+        return sample_free_prompt(obj.category, name, rng)
+    if style == "heldout":
+        return sample_prompt(obj.category, name, style="heldout", rng=rng)
+    raise InputError(f"unknown prompt style {style!r}; choose one of template, heldout, free")
 
 
 def request_seed(obj: EvalObject, part: int, seed: int, split: str) -> int:

@@ -7,7 +7,7 @@ from t2g_core.errors import InputError
 
 GENERATORS = ("diffusion", "diffusion_add", "vae")
 OPT_MODES = ("none", "global", "finger", "finger_part")
-PROMPT_STYLES = ("template", "heldout")
+PROMPT_STYLES = ("template", "heldout", "free")
 VIEWS = ("canonical", "rotated", "partial")
 
 
@@ -18,8 +18,10 @@ class RowSpec:
     source: "gt" (the dataset's own grasps) or "model" (``Text2Grasp.synthesize``).
     split: the dataset split whose objects are evaluated ("test" or "unseen").
     generator: the pipeline's generator (``GENERATORS``); opt_mode: its
-    contact optimisation (``OPT_MODES``); prompts: "template" or "heldout"
-    phrasings (``t2g_core.text.paraphrase``); view: the input cloud, "canonical"
+    contact optimisation (``OPT_MODES``); prompts: "template", the bank's "heldout"
+    paraphrases (``t2g_core.text.paraphrase``) or the hand-written "free" phrasings
+    (``t2g_core.eval.free_prompts``: words neither the parser nor the bank was made from);
+    view: the input cloud, "canonical"
     (sampled from the mesh in the object frame), "rotated" (the same cloud
     under a random rotation; grasps are mapped back) or "partial" (one
     camera's visible points). canonical_prompts: the pipeline hands the networks the template
@@ -40,8 +42,8 @@ class RowSpec:
 ROW_SPECS: dict[str, RowSpec] = {
     "Test_GT": RowSpec(source="gt"),
     "Ours_template": RowSpec(),
-    "Ours_personalised": RowSpec(prompts="heldout"),
-    "Ours_personalised_raw": RowSpec(prompts="heldout", canonical_prompts=False),
+    "Ours_personalised": RowSpec(prompts="free"),
+    "Ours_personalised_raw": RowSpec(prompts="free", canonical_prompts=False),
     "Base_VAE": RowSpec(generator="vae", opt_mode="none"),
     "Base_diffusion": RowSpec(opt_mode="none"),
     "Add_fusion": RowSpec(generator="diffusion_add", opt_mode="none"),

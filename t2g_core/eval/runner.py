@@ -175,7 +175,7 @@ def run_eval(
                                               cache, bar)
             if not objects:
                 notes[name] = f"the {spec.split} split of {data} has no objects"
-            result_rows[name] = row_of(per)
+            result_rows[name] = row_of(per, info.get("grasps_requested"))
             examples[name] = shown
             if name in pictured:
                 examples[pictured[name]] = shown

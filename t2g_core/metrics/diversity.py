@@ -11,6 +11,7 @@ from t2g_core.errors import InputError
 from t2g_core.hand.base import NUM_JOINTS
 
 NUM_CLUSTERS = 20
+OBJECT_CLUSTERS = 5  # per object: 20 grasps in 20 clusters would always give ln 20
 NUM_RESTARTS = 10
 
 
@@ -55,3 +56,22 @@ def diversity(joints, *, num_clusters: int = NUM_CLUSTERS, seed: int = 0) -> tup
     counts = np.bincount(labels, minlength=k)
     size = np.linalg.norm(features - centroids[labels], axis=1).mean()
     return float(histogram_entropy(counts)), float(size)
+
+
+def per_group_diversity(joints, groups, *, num_clusters: int = OBJECT_CLUSTERS,
+                        seed: int = 0) -> tuple[float | None, float | None]:
+    """(entropy, cluster_size_cm) of each group's grasps clustered alone, averaged over groups.
+
+    joints: (G, 21, 3) m; groups: (G,) labels, e.g. the object of each grasp. A group
+    of fewer than two grasps says nothing about spread and is skipped; (None, None)
+    when no group has two. Entropy is at most ln ``num_clusters`` (ln 5 ~ 1.61).
+    """
+    arr = np.asarray(joints, dtype=np.float64)
+    labels = np.asarray(groups)
+    if len(labels) != len(arr):
+        raise InputError(f"groups must label every grasp: {len(labels)} labels for {len(arr)} grasps")
+    found = [diversity(arr[labels == g], num_clusters=num_clusters, seed=seed)
+             for g in np.unique(labels) if np.count_nonzero(labels == g) >= 2]
+    if not found:
+        return None, None
+    return float(np.mean([e for e, _ in found])), float(np.mean([c for _, c in found]))

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from t2g_core.errors import InputError
-from t2g_core.metrics.diversity import diversity
+from t2g_core.metrics.diversity import diversity, per_group_diversity
 from t2g_core.metrics.part_labels import part_accuracy
 
 ROW_KEYS = (
@@ -14,7 +14,11 @@ ROW_KEYS = (
     "sd_cm_std",
     "entropy",
     "cluster_size_cm",
+    "entropy_per_object",
+    "cluster_size_per_object_cm",
     "part_acc",
+    "part_acc_by_part",
+    "answered",
     "contact_ratio",
     "gripper_valid",
     "gripper_success",
@@ -31,6 +35,13 @@ def _per_grasp(name: str, values) -> np.ndarray | None:
     return arr
 
 
+def _labels(name: str, values) -> np.ndarray:
+    arr = np.asarray(values)
+    if arr.ndim != 1 or len(arr) == 0:
+        raise InputError(f"{name} must hold one label per grasp (a non-empty 1-D array), got shape {arr.shape}")
+    return arr
+
+
 def summarise(
     *,
     pd_cm=None,
@@ -42,7 +53,10 @@ def summarise(
     in_contact=None,
     gripper_valid=None,
     gripper_held=None,
-) -> dict[str, float | int | None]:
+    object_ids=None,
+    part_keys=None,
+    requested: int | None = None,
+) -> dict[str, float | int | dict | None]:
     """One ``t2g eval`` row: a dict with the keys of ``ROW_KEYS``, in that order.
 
     Inputs are per-grasp arrays pooled over the test set, all of length G:
@@ -54,6 +68,11 @@ def summarise(
     gripper grasp closing on the named part; gripper_held (G,) bool: that gripper
     grasp held the object in the gripper simulation; gripper_valid and
     gripper_success are their percent of all grasps (success: valid and held).
+    object_ids (G,): the object of each grasp, for the per-object diversity (each object's
+    grasps clustered alone, ``metrics.diversity.per_group_diversity``; the pooled figures
+    mostly separate objects). part_keys (G,) str, e.g. "mug/handle": the named part of each
+    grasp, for ``part_acc_by_part`` (percent per key, sorted). requested: grasps asked for;
+    ``answered`` is the percent of them that came back (failed requests make none).
     A metric whose input is None is None.
     """
     if (pred_parts is None) != (target_parts is None):
@@ -63,6 +82,8 @@ def summarise(
         "siv_cm3": _per_grasp("siv_cm3", siv_cm3),
         "sd_cm": _per_grasp("sd_cm", sd_cm),
         "joints": _per_grasp("joints", joints),
+        "object_ids": None if object_ids is None else _labels("object_ids", object_ids),
+        "part_keys": None if part_keys is None else _labels("part_keys", part_keys),
         "pred_parts": _per_grasp("pred_parts", pred_parts),
         "target_parts": _per_grasp("target_parts", target_parts),
         "in_contact": _per_grasp("in_contact", in_contact),
@@ -78,6 +99,15 @@ def summarise(
 
     sd = arrays["sd_cm"]
     entropy, cluster_size = (None, None) if joints is None else diversity(joints)
+    obj_entropy, obj_size = (None, None)
+    if joints is not None and object_ids is not None:
+        obj_entropy, obj_size = per_group_diversity(arrays["joints"], arrays["object_ids"])
+    by_part = None
+    if pred_parts is not None and part_keys is not None:
+        keys = arrays["part_keys"]
+        by_part = {str(k): part_accuracy(arrays["pred_parts"][keys == k], arrays["target_parts"][keys == k])
+                   for k in sorted(set(keys.tolist()))}
+    n = next(iter(lengths.values()), 0)
     return {
         "pd_cm": mean(arrays["pd_cm"]),
         "siv_cm3": mean(arrays["siv_cm3"]),
@@ -85,10 +115,14 @@ def summarise(
         "sd_cm_std": None if sd is None else float(sd.std()),
         "entropy": entropy,
         "cluster_size_cm": cluster_size,
+        "entropy_per_object": obj_entropy,
+        "cluster_size_per_object_cm": obj_size,
         "part_acc": None if pred_parts is None else part_accuracy(pred_parts, target_parts),
+        "part_acc_by_part": by_part,
+        "answered": None if not requested else float(100.0 * n / requested),
         "contact_ratio": None if in_contact is None else float(100.0 * (arrays["in_contact"] != 0).mean()),
         "gripper_valid": None if gripper_valid is None else float(100.0 * (arrays["gripper_valid"] != 0).mean()),
         "gripper_success": None if gripper_valid is None or gripper_held is None
         else float(100.0 * ((arrays["gripper_valid"] != 0) & (arrays["gripper_held"] != 0)).mean()),
-        "n_grasps": next(iter(lengths.values()), 0),
+        "n_grasps": n,
     }

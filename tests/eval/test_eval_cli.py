@@ -6,6 +6,7 @@ import numpy as np
 from PIL import Image
 
 from t2g_core.cli import main
+from t2g_core.domain.taxonomy import CATEGORIES
 from t2g_core.eval import ROWS
 from t2g_core.metrics import ROW_KEYS
 
@@ -27,10 +28,15 @@ def test_quick_preset_writes_json_markdown_and_pictures(eval_data, checkpoints, 
         assert list(row) == list(ROW_KEYS), name
         assert isinstance(row["n_grasps"], int)
         for key in ROW_KEYS[:-1]:
-            assert row[key] is None or (isinstance(row[key], float) and math.isfinite(row[key])), (name, key)
+            values = list(row[key].values()) if isinstance(row[key], dict) else [row[key]]
+            assert all(v is None or (isinstance(v, float) and math.isfinite(v)) for v in values), (name, key)
+        if row["n_grasps"]:
+            assert row["part_acc_by_part"] and set(row["part_acc_by_part"]) <= {
+                f"{c.key}/{p}" for c in CATEGORIES for p in c.parts}, name
     rows, meta = result["rows"], result["meta"]
     # The dataset's own grasps hold the part they were labelled with, by the same contact rule.
     assert rows["Test_GT"]["n_grasps"] == 2 and rows["Test_GT"]["part_acc"] == 100.0
+    assert rows["Test_GT"]["answered"] is None  # nothing was requested of the ground truth
     assert rows["Opt_finger_part"] == rows["Ours_template"]
     assert meta["rows"]["Opt_finger_part"] == {"same_as": "Ours_template"}
     assert meta["objects"]["test"] and meta["objects"]["unseen"]
@@ -45,10 +51,11 @@ def test_quick_preset_writes_json_markdown_and_pictures(eval_data, checkpoints, 
         failed = sum(f["grasps"] for f in info["failed_requests"])
         assert info["grasps_requested"] == 2, name
         assert rows[name]["n_grasps"] + failed == 2, name  # every requested grasp is made or reported
+        assert rows[name]["answered"] == 100.0 * rows[name]["n_grasps"] / 2, name
         if rows[name]["n_grasps"]:
             assert 0.0 <= rows[name]["part_acc"] <= 100.0 and rows[name]["pd_cm"] >= 0.0
     text = (out / "eval.md").read_text()
-    assert "| row | PD (cm)" in text and "Table 2" in text
+    assert "| row | PD (cm)" in text and "Table 2" in text and "Part accuracy per named part" in text
     for name in ROWS:
         assert f"| {name} |" in text
     assert text in capsys.readouterr().out

@@ -81,3 +81,27 @@ def test_missing_data_dir_says_how_to_build(tmp_path, monkeypatch):
 def test_data_dir_from_environment(eval_data, monkeypatch):
     monkeypatch.setenv("T2G_DATA", str(eval_data))
     assert resolve_data_dir(None) == eval_data
+
+
+def test_free_phrasings_cover_every_part_and_parse_to_it_or_fail_honestly():
+    from t2g_core.domain import taxonomy
+    from t2g_core.eval.free_prompts import free_prompts, sample_free_prompt
+
+    bank = free_prompts()
+    for cat in taxonomy.CATEGORIES:
+        assert set(bank[cat.key]) == set(cat.parts), cat.key
+        for part in cat.parts:
+            phrasings = bank[cat.key][part]
+            assert len(phrasings) >= 5 and len(set(phrasings)) == len(phrasings)
+            assert all(p != taxonomy.template_prompt(cat.key, part) for p in phrasings)
+    rng = np.random.default_rng(0)
+    assert sample_free_prompt("mug", "handle", rng) in bank["mug"]["handle"]
+    with pytest.raises(InputError, match="free phrasings"):
+        sample_free_prompt("mug", "blade", rng)
+
+
+def test_prompt_styles_are_deterministic_per_seed(mug):
+    for style in ("template", "heldout", "free"):
+        assert requests.prompt_for(mug, 1, style, 3, "test") == requests.prompt_for(mug, 1, style, 3, "test")
+    with pytest.raises(InputError, match="prompt style"):
+        requests.prompt_for(mug, 1, "poetry", 3, "test")

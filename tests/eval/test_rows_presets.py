@@ -10,7 +10,8 @@ from t2g_core.metrics import ROW_KEYS
 CONTRACT_ROWS = {"Test_GT", "Ours_template", "Ours_personalised", "Base_VAE", "Base_diffusion", "Add_fusion",
                  "Opt_global", "Opt_finger", "Opt_finger_part", "Ours_unseen", "Ours_rotated", "Ours_partial",
                  "Ours_personalised_raw"}
-CONTRACT_COLUMNS = ["pd_cm", "siv_cm3", "sd_cm_mean", "sd_cm_std", "entropy", "cluster_size_cm", "part_acc",
+CONTRACT_COLUMNS = ["pd_cm", "siv_cm3", "sd_cm_mean", "sd_cm_std", "entropy", "cluster_size_cm",
+                    "entropy_per_object", "cluster_size_per_object_cm", "part_acc", "part_acc_by_part", "answered",
                     "contact_ratio", "gripper_valid", "gripper_success", "n_grasps"]
 
 
@@ -29,7 +30,8 @@ def test_row_recipes_follow_the_paper():
     assert ROW_SPECS["Test_GT"].source == "gt"
     assert ROW_SPECS["Base_VAE"].generator == "vae" and ROW_SPECS["Base_VAE"].opt_mode == "none"
     assert ROW_SPECS["Add_fusion"].generator == "diffusion_add"
-    assert ROW_SPECS["Ours_personalised"].prompts == "heldout"
+    assert ROW_SPECS["Ours_personalised"].prompts == "free" and ROW_SPECS["Ours_personalised_raw"].prompts == "free"
+    assert not ROW_SPECS["Ours_personalised_raw"].canonical_prompts
     assert ROW_SPECS["Ours_unseen"].split == "unseen"
     assert ROW_SPECS["Opt_finger_part"] == ROW_SPECS["Ours_template"]
     modes = {ROW_SPECS[r].opt_mode for r in ("Opt_global", "Opt_finger", "Base_diffusion")}

@@ -39,3 +39,32 @@ def test_inconsistent_inputs_are_refused():
         summarise(pd_cm=[0.1, 0.2], siv_cm3=[1.0])
     with pytest.raises(InputError, match="together"):
         summarise(pred_parts=[1])
+
+
+def test_per_object_diversity_part_accuracy_per_part_and_answered_share():
+    rng = np.random.default_rng(1)
+    # Object "a": 5 copies each of two grasps; object "b": 10 copies of one grasp.
+    base = rng.normal(size=(2, 21, 3))
+    a = np.repeat(base, 5, axis=0)
+    b = np.repeat(base[:1] + 5.0, 10, axis=0)
+    row = summarise(
+        joints=np.concatenate([a, b]),
+        object_ids=np.array(["a"] * 10 + ["b"] * 10),
+        pred_parts=np.r_[np.zeros(10), np.ones(5), np.zeros(5)],
+        target_parts=np.r_[np.zeros(10), np.ones(10)],
+        part_keys=np.array(["mug/body"] * 10 + ["mug/handle"] * 10),
+        requested=25,
+    )
+    # a: two clusters of five (ln 2); b: one distinct grasp (entropy 0): mean ln 2 / 2.
+    assert row["entropy_per_object"] == pytest.approx(np.log(2) / 2, abs=1e-6)
+    assert row["cluster_size_per_object_cm"] == pytest.approx(0.0, abs=1e-9)
+    assert row["entropy"] > row["entropy_per_object"]  # pooled clusters separate the objects
+    assert row["part_acc_by_part"] == {"mug/body": 100.0, "mug/handle": 50.0}
+    assert row["part_acc"] == pytest.approx(75.0)
+    assert row["answered"] == pytest.approx(80.0)
+    json.dumps(row)
+
+
+def test_per_object_labels_must_cover_every_grasp():
+    with pytest.raises(InputError, match="length"):
+        summarise(joints=np.zeros((3, 21, 3)), object_ids=np.array(["a", "b"]))
