@@ -38,9 +38,9 @@ OLD_GRASPS_PER_CLOUD = 4  # the baseline's only setting (it had no flag for it)
 
 def new_default_grasps_per_cloud() -> int:
     """This tree's default grasps per cloud view (``TrainOptions``)."""
-    from t2g_core.training.trainer import TrainOptions
+    from t2g_core.training.options import train_defaults
 
-    return TrainOptions.__dataclass_fields__["grasps_per_cloud"].default
+    return train_defaults()["grasps_per_cloud"]
 
 
 def export_tree(rev: str, dest: Path) -> Path:

@@ -9,8 +9,10 @@ from pathlib import Path
 
 from t2g_core.cli.output import write_json
 from t2g_core.data.view_options import DEPTH_CAMERA, ViewOptions
+from t2g_core.training.options import train_defaults
 
 VIEW = ViewOptions()  # the view defaults live in ViewOptions; the flags show them
+TRAIN = train_defaults()  # and the job's in TrainOptions
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -22,15 +24,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("kind", choices=("diffusion", "segnet", "vae"))
     p.add_argument("--data", required=True, type=Path, help="dataset folder from `t2g data build`")
     p.add_argument("--out", required=True, type=Path, help="folder for checkpoints and log.json")
-    p.add_argument("--epochs", type=int, default=20)
-    p.add_argument("--batch-size", type=int, default=64, help="grasps per step (segnet: clouds per step)")
-    p.add_argument("--lr", type=float, default=1e-4)
+    p.add_argument("--epochs", type=int, default=TRAIN["epochs"])
+    p.add_argument("--batch-size", type=int, default=TRAIN["batch_size"], help="grasps per step (segnet: clouds per step)")
+    p.add_argument("--lr", type=float, default=TRAIN["lr"])
     p.add_argument("--device", default="cpu", help="cpu or cuda")
     p.add_argument("--resume", action="store_true", help="continue from OUT/last.pt")
     p.add_argument("--init", type=Path, default=None,
                    help="start from this model.pt (its config and weights): fine-tune it, e.g. with other views")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--workers", type=int, default=0, help="DataLoader worker processes")
+    p.add_argument("--workers", type=int, default=TRAIN["workers"], help="DataLoader worker processes")
     p.add_argument("--rotate", action=argparse.BooleanOptionalAction, default=VIEW.rotate,
                    help="random SO(3) rotations of object and grasps (default on)")
     # Defaults: what the product meets, depth-camera views and free phrasing (the paper's personalised text).
@@ -58,8 +60,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--hpr-exponent", type=float, default=None,
                    help=f"hidden point removal radius exponent of partial views: larger keeps more of thin parts "
                    f"(default {VIEW.hpr_exponent})")
-    p.add_argument("--grasps-per-cloud", type=int, default=4,
-                   help="grasps of one object sharing one augmented cloud in a batch (diffusion, vae)")
+    p.add_argument("--grasps-per-cloud", type=int, default=TRAIN["grasps_per_cloud"],
+                   help="grasps of one object sharing one augmented cloud in a batch (diffusion, vae; "
+                   f"default {TRAIN['grasps_per_cloud']})")
     p.add_argument("--text-encoder", default="minilm", choices=("minilm", "clip"))
     p.add_argument("--text-encoder-path", default=None,
                    help="local folder of a CLIP text model (with --text-encoder clip)")

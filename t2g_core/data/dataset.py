@@ -307,7 +307,10 @@ class GraspDataset(_ViewDataset):
         cat = str(a["obj_category"][obj])
         view["grasps"] = torch.from_numpy(g.astype(np.float32))
         parts = [self.split.part_name(obj, int(a["g_part"][i])) for i in gids]
-        view["prompts"] = [sample_text(cat, part, self.opts, rng) for part in parts]
+        # One phrasing per named part of the item: grasps with the same (cloud, prompt) share one
+        # fused condition, so the fusion runs per part, not per grasp.
+        phrasing = {part: sample_text(cat, part, self.opts, rng) for part in dict.fromkeys(parts)}
+        view["prompts"] = [phrasing[part] for part in parts]
         return view
 
     def stats_vectors(self) -> np.ndarray:

@@ -24,7 +24,7 @@ import json
 import math
 import os
 import time
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import torch
@@ -42,40 +42,9 @@ from t2g_core.models.grasp_codec import GraspNormalizer
 from t2g_core.models.text_encoder import load_text_encoder
 from t2g_core.training import distributed
 from t2g_core.training.memo_dataset import MemoDataset
+from t2g_core.training.options import TrainOptions
 from t2g_core.training.objectives import OBJECTIVES, prepare_grasps, prepare_parts
 from t2g_core.training.prompts import training_prompts
-
-
-@dataclass
-class TrainOptions:
-    """What to train and how (defaults: the paper's Adam, lr 1e-4, batch 64).
-
-    batch_size: grasps per step for diffusion/vae (``batch_size // grasps_per_cloud``
-    clouds), clouds per step for segnet; per process. overrides: model config
-    ``key=value`` strings (``t2g_core.models.config.apply_overrides``);
-    ``view.num_points`` is replaced by the model's ``condition.num_points``.
-    init: a model checkpoint (``model.pt``) to start from, config and weights
-    (fine-tuning, e.g. with other view options); ``resume`` continues a run instead.
-    """
-
-    kind: str
-    data: Path
-    out: Path
-    epochs: int = 20
-    batch_size: int = 64
-    lr: float = 1e-4
-    device: str = "cpu"
-    resume: bool = False
-    init: Path | None = None
-    seed: int = 0
-    workers: int = 0
-    view: ViewOptions = field(default_factory=ViewOptions)
-    grasps_per_cloud: int = 4
-    text_encoder: str = "minilm"
-    text_encoder_path: str | None = None
-    overrides: tuple[str, ...] = ()
-    checkpoint_every: int = 1
-    show_progress: bool = True
 
 
 def _atomic_json(obj, path: Path) -> None:

@@ -38,7 +38,8 @@ def test_cli_reports_bad_input_with_exit_code_2(tmp_path, model_overrides, capsy
 def test_torchrun_two_cpu_processes(tiny_data, model_overrides, tmp_path):
     t2g = Path(sys.executable).with_name("t2g")
     cmd = [sys.executable, "-m", "torch.distributed.run", "--standalone", "--nproc_per_node", "2", str(t2g),
-           *cli_args("diffusion", tiny_data, tmp_path / "out", model_overrides, "--json", str(tmp_path / "s.json"))]
+           *cli_args("diffusion", tiny_data, tmp_path / "out", model_overrides, "--json", str(tmp_path / "s.json"),
+                     "--grasps-per-cloud", "4")]
     env = dict(os.environ, OMP_NUM_THREADS="1")
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=240, env=env)
     assert proc.returncode == 0, proc.stderr[-3000:]

@@ -47,6 +47,23 @@ def test_grasp_items_group_one_object_and_cover_every_grasp(split):
     assert not all(np.array_equal(a, b) for a, b in zip(ds.groups, GraspDataset(split, ds.opts, seed=0).groups))
 
 
+def test_grasps_of_one_view_naming_the_same_part_share_one_phrasing(split):
+    opts = ViewOptions(num_points=64, rotate=False, partial_prob=0.0, text_style="personalised")
+    ds = GraspDataset(split, opts, grasps_per_cloud=4, seed=0)
+    mixed_parts = 0
+    for i, gids in enumerate(ds.groups):
+        obj = split.a["g_obj"][gids[0]]
+        parts = [split.part_name(obj, split.a["g_part"][g]) for g in gids]
+        prompts = ds[i]["prompts"]
+        by_part = {}
+        for part, prompt in zip(parts, prompts):
+            assert by_part.setdefault(part, prompt) == prompt  # one phrasing per part of the item
+        mixed_parts += len(by_part) > 1
+        if len(by_part) > 1:
+            assert len(set(by_part.values())) == len(by_part)  # each part its own words
+    assert mixed_parts  # the tiny data has items with grasps on two parts
+
+
 def test_rotated_partial_views_keep_grasps_attached_to_the_object(split):
     opts = ViewOptions(num_points=256, rotate=True, partial_prob=1.0)
     root = np.random.default_rng(0).normal(scale=0.02, size=(split.num_grasps, 3))
