@@ -39,6 +39,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--picture", default=None,
                    help="PNG grid of grasps here (and a part-accuracy chart beside it, NAME_part_acc.png)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--skip", default=None, metavar="METRICS",
+                   help="comma-separated metrics to leave out (sd, gripper: the two simulations, most of the time), "
+                   "for quick tuning loops; their columns are null")
     seg = p.add_argument_group(
         "segmentation", "--segmentation evaluates TextSegNet alone instead of the tables: mean IoU of the named "
         "part with template prompts, held-out phrasings, partial and rotated clouds (uses --data, "
@@ -64,7 +67,8 @@ def run(args: argparse.Namespace) -> int:
     data = preset_data_dir(preset, args.data, progress=not args.no_progress)
     result = run_eval(data, preset=preset, rows=parse_rows(args.rows), checkpoints=args.checkpoints,
                       seed=args.seed, hand=args.hand, mano_path=args.mano_path, progress=not args.no_progress,
-                      split=args.split, settings=parse_presets(args.settings))
+                      split=args.split, settings=parse_presets(args.settings),
+                      skip=tuple(x.strip() for x in (args.skip or "").split(",") if x.strip()))
     payload = result.to_json()
     if args.picture:
         payload["meta"]["pictures"] = [str(p) for p in render_pictures(result, args.picture)]

@@ -20,17 +20,18 @@ class PerGrasp:
     gripper_valid (G,) bool: a valid gripper grasp closing on the named part (by the dataset's
     labels); gripper_held (G,) bool: that gripper grasp held the object in the gripper simulation;
     object_ids (G,) str: the object of each grasp; part_keys (G,) str: "category/part" it was asked for.
+    A metric the run skips (``SKIPPABLE``) is None.
     """
 
     pd_cm: np.ndarray
     siv_cm3: np.ndarray
-    sd_cm: np.ndarray
+    sd_cm: np.ndarray | None
     pred_parts: np.ndarray
     target_parts: np.ndarray
     in_contact: np.ndarray
     joints: np.ndarray
-    gripper_valid: np.ndarray
-    gripper_held: np.ndarray
+    gripper_valid: np.ndarray | None
+    gripper_held: np.ndarray | None
     object_ids: np.ndarray
     part_keys: np.ndarray
 
@@ -39,23 +40,32 @@ class PerGrasp:
 
     @classmethod
     def concat(cls, items: list["PerGrasp"]) -> "PerGrasp":
-        return cls(**{f.name: np.concatenate([getattr(i, f.name) for i in items]) for f in fields(cls)})
+        def join(name):
+            parts = [getattr(i, name) for i in items]
+            return None if any(p is None for p in parts) else np.concatenate(parts)
+
+        return cls(**{f.name: join(f.name) for f in fields(cls)})
+
+
+# Metrics a run may leave out (``t2g eval --skip``): the two simulations cost most of a row's time.
+SKIPPABLE = ("sd", "gripper")
 
 
 def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_parts: np.ndarray,
-            obj: EvalObject, cache: metrics.ObjectCache) -> PerGrasp:
+            obj: EvalObject, cache: metrics.ObjectCache, skip: frozenset[str] = frozenset()) -> PerGrasp:
     """Every metric of G grasps on ``obj``: vertices (G, V, 3) m and joints (G, 21, 3) m in the
     object's canonical frame, faces (F, 3) of the closed hand surface, target_parts (G,) the part
     index each prompt named. Part labels come from the contact labeller on the dataset's labelled
     surface points (the rule that labelled the training grasps). Gripper grasps come from the
     hands on those labelled points (``t2g_core.gripper``) and are held or not by
-    ``metrics.gripper_hold`` at the object's mass, gravity along -z."""
+    ``metrics.gripper_hold`` at the object's mass, gravity along -z. skip: metrics of ``SKIPPABLE``
+    left out (None)."""
     targets = np.asarray(target_parts, dtype=np.int64)
-    valid, held = gripper_checks(vertices, joints, targets, obj, cache)
+    valid, held = (None, None) if "gripper" in skip else gripper_checks(vertices, joints, targets, obj, cache)
     return PerGrasp(
         pd_cm=metrics.penetration_depth_cm(vertices, obj.mesh, cache=cache),
         siv_cm3=metrics.solid_intersection_volume_cm3(vertices, faces, obj.mesh, cache=cache),
-        sd_cm=metrics.simulation_displacement_cm(vertices, faces, obj.mesh, cache=cache),
+        sd_cm=None if "sd" in skip else metrics.simulation_displacement_cm(vertices, faces, obj.mesh, cache=cache),
         pred_parts=metrics.contact_part_labels(vertices, faces, obj.mesh, obj.points, obj.labels),
         target_parts=targets,
         in_contact=metrics.grasp_in_contact(vertices, obj.mesh, cache=cache),

@@ -27,7 +27,7 @@ from t2g_core.data.dataset import read_manifest
 from t2g_core.domain.schema import SLICES
 from t2g_core.errors import InputError
 from t2g_core.eval import requests
-from t2g_core.eval.measure import PerGrasp, measure, null_row, row_of
+from t2g_core.eval.measure import SKIPPABLE, PerGrasp, measure, null_row, row_of
 from t2g_core.eval.objects import EvalObject, load_objects, resolve_data_dir
 from t2g_core.eval.presets import EvalPreset, get_preset
 from t2g_core.eval.rows import ROW_SPECS, ROWS, RowSpec
@@ -106,6 +106,7 @@ def run_eval(
     progress: bool = True,
     split: str = "test",
     settings: tuple[str | SettingsPreset, ...] = ("fast",),
+    skip: tuple[str, ...] = (),
 ) -> EvalResult:
     """Compute the evaluation table.
 
@@ -115,7 +116,13 @@ def run_eval(
     the trained models (default: ``$T2G_CHECKPOINT_DIR`` or the shipped ones).
     Metrics are in cm / cm^3 / percent (see ``t2g_core.metrics``). split: "test" or "val", the
     objects of the test-split rows. settings: pipeline presets ("fast", "paper") of the model rows.
+    skip: metrics left out (``measure.SKIPPABLE``: "sd", "gripper"; their columns are null), for
+    quick tuning loops on val.
     """
+    unknown_skip = sorted(set(skip) - set(SKIPPABLE))
+    if unknown_skip:
+        raise InputError(f"cannot skip {unknown_skip}; skippable metrics: {', '.join(SKIPPABLE)}")
+    skip = frozenset(skip)
     if split not in EVAL_SPLITS:
         raise InputError(f"split must be one of {', '.join(EVAL_SPLITS)}, got {split!r}")
     presets = {p.name: p for p in map(get_settings, settings)}
@@ -162,7 +169,7 @@ def run_eval(
             objects = splits[spec.split]
             row_start = time.perf_counter()
             if spec.source == "gt":
-                per, info, shown = _gt_row(objects, cfg, picture_ids, cache, bar, mano_path)
+                per, info, shown = _gt_row(objects, cfg, picture_ids, cache, bar, mano_path, skip)
             else:
                 pipe = pipes.get(spec.generator)
                 if pipe is None:
@@ -172,7 +179,7 @@ def run_eval(
                     bar.update(len(objects))
                     continue
                 per, info, shown = _model_row(pipe, spec, presets[preset_name], objects, cfg, seed, picture_ids,
-                                              cache, bar)
+                                              cache, bar, skip)
             if not objects:
                 notes[name] = f"the {spec.split} split of {data} has no objects"
             result_rows[name] = row_of(per, info.get("grasps_requested"))
@@ -194,6 +201,7 @@ def run_eval(
         "checkpoints": None if folder is None else {"dir": str(folder), "models": pipes.provenance()},
         "preset_config": cfg.to_json(),
         "split": split,
+        "skipped": sorted(skip),
         "settings": {s: presets[s].to_json() for s in settings},
         "seed": int(seed),
         "hand": hand,
@@ -217,7 +225,8 @@ def _picture_index(targets: np.ndarray, part: int) -> int:
     return int(hits[0]) if len(hits) else 0
 
 
-def _gt_row(objects, cfg: EvalPreset, picture_ids, cache, bar, mano_path) -> tuple[PerGrasp | None, dict, dict]:
+def _gt_row(objects, cfg: EvalPreset, picture_ids, cache, bar, mano_path,
+            skip: frozenset[str]) -> tuple[PerGrasp | None, dict, dict]:
     """The dataset's own grasps: up to ``grasps_per_object`` per object, cycling over its parts; the
     target part is the part each grasp was labelled with."""
     per, shown, hands = [], {}, {}
@@ -231,7 +240,7 @@ def _gt_row(objects, cfg: EvalPreset, picture_ids, cache, bar, mano_path) -> tup
             with torch.no_grad():
                 out = hand(vec[:, SLICES["pose"]], vec[:, SLICES["betas"]], vec[:, SLICES["transl"]])
             verts, joints = out.vertices.double().numpy(), out.joints.double().numpy()
-            m = measure(verts, hand.faces_np, joints, obj.gt_part[sel], obj, cache)
+            m = measure(verts, hand.faces_np, joints, obj.gt_part[sel], obj, cache, skip)
             per.append(m)
             if obj.obj_id in picture_ids:
                 i = _picture_index(m.target_parts, _picture_part(obj, position))
@@ -241,7 +250,7 @@ def _gt_row(objects, cfg: EvalPreset, picture_ids, cache, bar, mano_path) -> tup
 
 
 def _model_row(pipe, spec: RowSpec, settings: SettingsPreset, objects, cfg: EvalPreset, seed: int, picture_ids,
-               cache, bar):
+               cache, bar, skip: frozenset[str]):
     """Grasps from the pipeline (settings preset ``settings``) for every object of the row; failed requests
     are listed, not fatal."""
     per, shown, failed, asked, wanted = [], {}, [], 0, 0
@@ -270,7 +279,7 @@ def _model_row(pipe, spec: RowSpec, settings: SettingsPreset, objects, cfg: Eval
             faces = res.faces
         if verts:
             verts_all, targets_all = np.concatenate(verts), np.concatenate(targets)
-            m = measure(verts_all, faces, np.concatenate(joints), targets_all, obj, cache)
+            m = measure(verts_all, faces, np.concatenate(joints), targets_all, obj, cache, skip)
             per.append(m)
             if obj.obj_id in picture_ids:
                 i = _picture_index(targets_all, _picture_part(obj, position))

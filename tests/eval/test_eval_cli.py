@@ -81,3 +81,15 @@ def test_bad_input_exits_with_code_2(tmp_path, eval_data, capsys):
     assert "t2g data build" in capsys.readouterr().err
     assert main(["eval", "--data", str(eval_data), "--rows", "Ours", "--no-progress"]) == 2
     assert "Ours_template" in capsys.readouterr().err
+
+
+def test_skip_leaves_out_the_simulations_and_refuses_unknown_metrics(eval_data, checkpoints, capsys):
+    rc = main(["eval", "--data", str(eval_data), "--checkpoints", str(checkpoints), "--rows", "Test_GT",
+               "--grasps", "2", "--no-progress", "--skip", "sd,gripper", "--json", "-"])
+    assert rc == 0
+    result = json.loads(capsys.readouterr().out)
+    row = result["rows"]["Test_GT"]
+    assert row["sd_cm_mean"] is None and row["gripper_valid"] is None and row["gripper_success"] is None
+    assert row["part_acc"] == 100.0 and row["pd_cm"] is not None and result["meta"]["skipped"] == ["gripper", "sd"]
+    assert main(["eval", "--data", str(eval_data), "--rows", "Test_GT", "--skip", "pd", "--no-progress"]) == 2
+    assert "cannot skip ['pd']" in capsys.readouterr().err
