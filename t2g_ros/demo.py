@@ -82,6 +82,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="out/ros_demo")
     ap.add_argument("--timeout", type=float, default=600.0, help="seconds to wait for the result")
     ap.add_argument("--node-args", default="", help="extra arguments for t2g-launch, e.g. '--ros-args -p num_grasps:=8'")
+    ap.add_argument("--seed", type=int, default=0, help="the grasp node's seed, so runs repeat (-1: a new one each run)")
     args = ap.parse_args(argv)
     env = dict(os.environ)
     env.setdefault("ROS_DOMAIN_ID", str(random.randint(120, 220)))
@@ -89,7 +90,10 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     launch = Path(sys.executable).with_name("t2g-launch")
-    cmd = [str(launch) if launch.exists() else "t2g-launch", *args.node_args.split()]
+    node_args = args.node_args.split()
+    if not any(a.startswith("seed:=") for a in node_args):  # a seed in --node-args wins
+        node_args += ([] if "--ros-args" in node_args else ["--ros-args"]) + ["-p", f"seed:={args.seed}"]
+    cmd = [str(launch) if launch.exists() else "t2g-launch", *node_args]
     print(f"starting {' '.join(cmd)} (ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']})", flush=True)
     server = subprocess.Popen(cmd, env=env)
     try:

@@ -57,7 +57,8 @@ def markdown(result_json: dict) -> str:
     data = meta.get("data", {})
     if data:
         out += [f"Data: `{data.get('dir')}` (hash {str(data.get('hash'))[:12]}); objects: "
-                + ", ".join(f"{s} {len(v)}" for s, v in meta.get("objects", {}).items())
+                + ", ".join(f"{meta.get('split', s) if s == 'test' else s} {len(v)}"  # val objects stand in for test
+                            for s, v in meta.get("objects", {}).items())
                 + f"; seed {meta.get('seed')}; {meta.get('wall_s')} s.", ""]
     for title, names in TABLES:
         if any(r == n or r.startswith(n + "@") for n in names for r in rows):
