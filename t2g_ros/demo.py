@@ -76,6 +76,14 @@ def _picture(cloud: np.ndarray, soups: list[np.ndarray], out: Path, title: str,
     return render_grid([cells], out, cell_size=(320, 320), title=title)
 
 
+def node_arguments(node_args: str, seed: int) -> list[str]:
+    """t2g-launch's arguments: the user's ``--node-args`` plus ``-p seed:=SEED`` (a seed they give wins)."""
+    out = node_args.split()
+    if not any(a.startswith("seed:=") for a in out):
+        out += ([] if "--ros-args" in out else ["--ros-args"]) + ["-p", f"seed:={seed}"]
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="t2g-ros-demo", description=__doc__.split("\n\n")[0])
     ap.add_argument("--prompt", default=DEMO_PROMPT)
@@ -90,10 +98,7 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     launch = Path(sys.executable).with_name("t2g-launch")
-    node_args = args.node_args.split()
-    if not any(a.startswith("seed:=") for a in node_args):  # a seed in --node-args wins
-        node_args += ([] if "--ros-args" in node_args else ["--ros-args"]) + ["-p", f"seed:={args.seed}"]
-    cmd = [str(launch) if launch.exists() else "t2g-launch", *node_args]
+    cmd = [str(launch) if launch.exists() else "t2g-launch", *node_arguments(args.node_args, args.seed)]
     print(f"starting {' '.join(cmd)} (ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']})", flush=True)
     server = subprocess.Popen(cmd, env=env)
     try:
