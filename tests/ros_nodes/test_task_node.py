@@ -237,7 +237,8 @@ def test_signals_stop_the_nodes_cleanly(ros, tmp_path, chat_server, name, sig):
             _start_llm(ros, g, chat_server)
         else:
             _start_launch(ros, g)
-        assert g.stop(name, sig) == 0
+        code = g.stop(name, sig)
+        assert code == 0, f"{name} exited {code} after signal {sig}:\n{g.log(name)[-3000:]}"
         assert "Traceback" not in g.log(name)
     finally:
         g.close()
