@@ -18,6 +18,7 @@ from t2g_core.domain.schema import SPLITS
 from t2g_core.errors import InputError
 from t2g_core.eval.free_prompts import sample_free_prompt
 from t2g_core.eval.objects import EvalObject
+from t2g_core.eval.rows import PROMPT_STYLES
 from t2g_core.geometry.sampling import sample_surface
 from t2g_core.text.paraphrase import sample_prompt
 
@@ -78,7 +79,7 @@ def prompt_for(obj: EvalObject, part: int, style: str, seed: int, split: str) ->
         return sample_free_prompt(obj.category, name, rng)
     if style == "heldout":
         return sample_prompt(obj.category, name, style="heldout", rng=rng)
-    raise InputError(f"unknown prompt style {style!r}; choose one of template, heldout, free")
+    raise InputError(f"unknown prompt style {style!r}; choose one of {', '.join(PROMPT_STYLES)}")
 
 
 def request_seed(obj: EvalObject, part: int, seed: int, split: str) -> int:

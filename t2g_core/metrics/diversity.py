@@ -70,8 +70,9 @@ def per_group_diversity(joints, groups, *, num_clusters: int = OBJECT_CLUSTERS,
     labels = np.asarray(groups)
     if len(labels) != len(arr):
         raise InputError(f"groups must label every grasp: {len(labels)} labels for {len(arr)} grasps")
-    found = [diversity(arr[labels == g], num_clusters=num_clusters, seed=seed)
-             for g in np.unique(labels) if np.count_nonzero(labels == g) >= 2]
+    groups_of, index, counts = np.unique(labels, return_inverse=True, return_counts=True)
+    found = [diversity(arr[index == i], num_clusters=num_clusters, seed=seed)
+             for i in range(len(groups_of)) if counts[i] >= 2]
     if not found:
         return None, None
     return float(np.mean([e for e, _ in found])), float(np.mean([c for _, c in found]))
