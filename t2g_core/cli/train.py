@@ -63,6 +63,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--grasps-per-cloud", type=int, default=TRAIN["grasps_per_cloud"],
                    help="grasps of one object sharing one augmented cloud in a batch (diffusion, vae; "
                    f"default {TRAIN['grasps_per_cloud']})")
+    p.add_argument("--joint-loss-weight", type=float, default=TRAIN["joint_loss_weight"],
+                   help="diffusion: weight of the hand-joint distance term (cm^2, weighted by the signal "
+                   f"level) beside the parameter loss (default {TRAIN['joint_loss_weight']}: off)")
     p.add_argument("--text-encoder", default="minilm", choices=("minilm", "clip"))
     p.add_argument("--text-encoder-path", default=None,
                    help="local folder of a CLIP text model (with --text-encoder clip)")
@@ -84,7 +87,8 @@ def run(args: argparse.Namespace) -> int:
         lr=args.lr, device=args.device, resume=args.resume, init=args.init, seed=args.seed, workers=args.workers,
         view=ViewOptions(rotate=args.rotate, partial_prob=args.partial_prob, text_style=args.text_style,
                          personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool, **artefacts),
-        grasps_per_cloud=args.grasps_per_cloud, text_encoder=args.text_encoder,
+        grasps_per_cloud=args.grasps_per_cloud, joint_loss_weight=args.joint_loss_weight,
+        text_encoder=args.text_encoder,
         text_encoder_path=args.text_encoder_path, overrides=tuple(args.overrides),
         checkpoint_every=args.checkpoint_every, show_progress=not args.no_progress,
     )

@@ -13,6 +13,7 @@ import torch
 from torch import nn
 
 from t2g_core.models.diffusion.schedule import DiffusionSchedule
+from t2g_core.models.grasp_codec import unpack
 from t2g_core.models.text_encoder import TextBatch, TextEncoder
 
 
@@ -72,12 +73,31 @@ def _randn(shape, like: torch.Tensor, generator: torch.Generator | None) -> torc
 
 
 class DiffusionObjective(nn.Module):
-    """Text2Grasp's DDPM loss: || g0 - f(g_t, t, c) ||^2 on normalised grasps, t uniform."""
+    """Text2Grasp's DDPM loss: || g0 - f(g_t, t, c) ||^2 on normalised grasps, t uniform.
 
-    def __init__(self, model):
+    With a ``hand`` and ``joint_weight`` > 0 it adds ``joint_weight`` times the squared
+    distance (cm^2, mean over the 21 joints and fingertips) between the hand posed by
+    the predicted and the true grasp, weighted by the signal level abar_t: the
+    parameter loss weighs a centimetre of wrist offset like any other normalised
+    unit, while contacts need the fingers placed to a centimetre.
+    """
+
+    def __init__(self, model, hand: nn.Module | None = None, joint_weight: float = 0.0):
         super().__init__()
+        if joint_weight < 0 or (joint_weight > 0 and hand is None):
+            raise ValueError("joint_weight must be >= 0, and > 0 needs a hand model")
         self.model = model
+        self.hand = hand if joint_weight > 0 else None
+        self.joint_weight = joint_weight
         self.schedule = DiffusionSchedule.from_config(model.cfg.schedule)
+
+    def _joint_error_cm2(self, pred_norm: torch.Tensor, grasps: torch.Tensor) -> torch.Tensor:
+        """(B,) mean squared joint distance (cm^2) between predicted (normalised) and true (raw) grasps."""
+        both = torch.cat([self.model.normalizer.denormalize(pred_norm), grasps])
+        parts = unpack(both)
+        joints = self.hand(parts["pose"], parts["betas"], parts["transl"]).joints
+        pred_j, true_j = joints.chunk(2)
+        return ((pred_j - true_j) * 100.0).square().sum(-1).mean(-1)
 
     def forward(self, b: GraspBatch, generator: torch.Generator | None = None) -> tuple[torch.Tensor, dict]:
         m = self.model
@@ -86,8 +106,13 @@ class DiffusionObjective(nn.Module):
         g_t = self.schedule.add_noise(g0, _randn(g0.shape, g0, generator), i)
         cond = m.encode(b.points, b.text, normals=_normals(m, b.normals), cloud_index=b.pair_cloud)
         pred = m(g_t, self.schedule.timesteps[i].to(g0.device), cond, b.grasp_pair)
-        loss = (pred - g0).square().mean()
-        return loss, {"loss": loss.item()}
+        param = (pred - g0).square().mean()
+        if self.hand is None:
+            return param, {"loss": param.item()}
+        signal = self.schedule.alphas_cumprod[i].to(g0)
+        joints = (signal * self._joint_error_cm2(pred, b.grasps)).mean()
+        loss = param + self.joint_weight * joints
+        return loss, {"loss": loss.item(), "param": param.item(), "joints_cm2": joints.item()}
 
 
 class VAEObjective(nn.Module):

@@ -15,6 +15,8 @@ class TrainOptions:
     clouds), clouds per step for segnet; per process. overrides: model config
     ``key=value`` strings (``t2g_core.models.config.apply_overrides``);
     ``view.num_points`` is replaced by the model's ``condition.num_points``.
+    joint_loss_weight: diffusion only; > 0 adds the hand-joint distance term of
+    ``objectives.DiffusionObjective`` (per cm^2) to the parameter loss.
     init: a model checkpoint (``model.pt``) to start from, config and weights
     (fine-tuning, e.g. with other view options); ``resume`` continues a run instead.
     """
@@ -32,6 +34,7 @@ class TrainOptions:
     workers: int = 0
     view: ViewOptions = field(default_factory=ViewOptions)
     grasps_per_cloud: int = 8
+    joint_loss_weight: float = 0.0
     text_encoder: str = "minilm"
     text_encoder_path: str | None = None
     overrides: tuple[str, ...] = ()

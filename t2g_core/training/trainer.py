@@ -36,6 +36,8 @@ from t2g_core.data.dataset import (
     GraspDataset, PartSegDataset, SplitData, ViewOptions, collate_grasps, collate_parts, read_manifest,
 )
 from t2g_core.errors import InputError
+from t2g_core.hand import load_hand
+from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
 from t2g_core.models.checkpoint import MODEL_KINDS, build_model, default_config, read_checkpoint, save_checkpoint
 from t2g_core.models.config import apply_overrides, from_dict
 from t2g_core.models.grasp_codec import GraspNormalizer
@@ -101,13 +103,27 @@ class Trainer:
         if init is not None:
             self.model.load_state_dict(init["state_dict"])  # its normaliser too: the weights expect it
         self.model.to(ctx.device)
-        objective = OBJECTIVES[opts.kind](self.model)
+        objective = self._objective()
         self.objective = DistributedDataParallel(objective) if ctx.distributed else objective
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=opts.lr)
         self.prepare = prepare_grasps if self.grasps else prepare_parts
         self.log: list[dict] = []
         self.best: float | None = None
         self.start_epoch = 0
+
+    def _objective(self):
+        weight = self.opts.joint_loss_weight
+        if weight == 0:
+            return OBJECTIVES[self.opts.kind](self.model)
+        if self.opts.kind != "diffusion" or weight < 0:
+            raise InputError("--joint-loss-weight takes a value >= 0 and applies to diffusion only")
+        hands = self.train_split.hand_names()
+        if len(hands) != 1:
+            raise InputError(f"--joint-loss-weight needs grasps of one hand; {self.opts.data} has {hands}")
+        hand = load_hand(hands[0])
+        # the 21 joints come from the full model whatever the subset; the fingertip subset is the cheapest
+        joints = VertexSubset(hand, spread_vertex_ids(hand, num=0)).to(self.ctx.device)
+        return OBJECTIVES["diffusion"](self.model, joints, weight)
 
     def _init_checkpoint(self) -> dict | None:
         if self.opts.init is None:
@@ -161,6 +177,7 @@ class Trainer:
             "seed": self.opts.seed,
             "view": asdict(self.view),
             "grasps_per_cloud": self.opts.grasps_per_cloud,
+            "joint_loss_weight": self.opts.joint_loss_weight,
         }
         if self.grasps:
             norm = self.model.normalizer

@@ -72,3 +72,38 @@ def test_init_starts_from_a_checkpoint_with_its_config_and_weights(tiny_data, mo
         torch.testing.assert_close(b["state_dict"][k], v, atol=1e-9, rtol=0, msg=k)
     with pytest.raises(InputError, match="holds a diffusion model"):
         train(options("vae", tiny_data, tmp_path / "bad", model_overrides, epochs=1, init=first / "model.pt"))
+
+
+def test_joint_term_measures_hand_joint_distance_in_cm2(tiny_data, model_overrides):
+    from t2g_core.hand import load_hand
+    from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
+    from t2g_core.models.checkpoint import build_model, default_config
+    from t2g_core.models.config import apply_overrides
+    from t2g_core.models.grasp_codec import GraspNormalizer
+    from t2g_core.training.objectives import DiffusionObjective
+
+    hand = load_hand("openhand")
+    model = build_model("diffusion", apply_overrides(default_config("diffusion"), list(model_overrides["diffusion"])))
+    grasps = torch.zeros(3, 66)
+    grasps[:, 3:48] = 0.2 * torch.randn(3, 45, generator=torch.Generator().manual_seed(0))
+    model.normalizer = GraspNormalizer.fit(torch.cat([grasps, grasps + 0.1]))
+    objective = DiffusionObjective(model, VertexSubset(hand, spread_vertex_ids(hand, num=0)), joint_weight=0.1)
+    moved = grasps.clone()
+    moved[:, 58:61] += torch.tensor([0.01, 0.0, 0.0])  # 1 cm of wrist offset moves every joint 1 cm
+    err = objective._joint_error_cm2(model.normalizer.normalize(moved), grasps)
+    torch.testing.assert_close(err, torch.ones(3), atol=1e-3, rtol=0)
+    bent = grasps.clone()
+    bent[:, 3:6] += 0.5  # a bent index finger moves some joints only
+    err = objective._joint_error_cm2(model.normalizer.normalize(bent), grasps)
+    assert (err > 0.01).all() and (err < 10).all()
+    with pytest.raises(ValueError, match="needs a hand"):
+        DiffusionObjective(model, None, joint_weight=0.1)
+
+
+def test_training_with_the_joint_term_records_it(tiny_data, model_overrides, tmp_path):
+    summary = train(options("diffusion", tiny_data, tmp_path, model_overrides, epochs=2, joint_loss_weight=0.03))
+    assert all(e["train_loss"] > 0 for e in summary["epochs"])
+    _, meta = load_checkpoint(tmp_path / "model.pt")
+    assert meta["joint_loss_weight"] == 0.03
+    with pytest.raises(InputError, match="diffusion only"):
+        train(options("vae", tiny_data, tmp_path / "vae", model_overrides, epochs=1, joint_loss_weight=0.03))
