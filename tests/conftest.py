@@ -1,9 +1,12 @@
 """Fixtures shared by several test areas."""
 from __future__ import annotations
 
+import json
 import os
+from pathlib import Path
 
 import pytest
+from filelock import FileLock
 
 from t2g_core.errors import InputError
 from t2g_core.pipeline.checkpoints import FILES, checkpoint_dir
@@ -31,6 +34,26 @@ def checkpoints():
     if missing:
         pytest.skip(f"checkpoints {missing} missing in {folder}")
     return folder
+
+
+@pytest.fixture(scope="session")
+def build_once(tmp_path_factory):
+    """``build_once(preset, seed) -> (folder, manifest)``: the dataset of a build preset, built once
+    per test run. Parallel workers (pytest-xdist) share it under their common base directory (the
+    first one builds it), so tests read such a folder and never write into it."""
+    from t2g_core.data.build import build_dataset
+
+    base = tmp_path_factory.getbasetemp()
+    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base  # parent: this run's, shared
+
+    def build(preset, seed: int) -> tuple[Path, dict]:
+        out = root / f"built-{preset.name}-{seed}"
+        with FileLock(f"{out}.lock"):
+            if not (out / "manifest.json").is_file():
+                build_dataset(preset, out, workers=0, seed=seed, progress=False)
+        return out, json.loads((out / "manifest.json").read_text())
+
+    return build
 
 
 def _pid_alive(pid: int) -> bool:

@@ -66,6 +66,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--joint-loss-weight", type=float, default=TRAIN["joint_loss_weight"],
                    help="diffusion: weight of the hand-joint distance term (cm^2, weighted by the signal "
                    f"level) beside the parameter loss (default {TRAIN['joint_loss_weight']}: off)")
+    p.add_argument("--text-dropout", type=float, default=TRAIN["text_dropout"],
+                   help="diffusion: share of training prompts replaced by the part-free prompt, for "
+                   f"classifier-free guidance at sampling (default {TRAIN['text_dropout']})")
     p.add_argument("--text-encoder", default="minilm", choices=("minilm", "clip"))
     p.add_argument("--text-encoder-path", default=None,
                    help="local folder of a CLIP text model (with --text-encoder clip)")
@@ -88,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
         view=ViewOptions(rotate=args.rotate, partial_prob=args.partial_prob, text_style=args.text_style,
                          personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool, **artefacts),
         grasps_per_cloud=args.grasps_per_cloud, joint_loss_weight=args.joint_loss_weight,
+        text_dropout=args.text_dropout,
         text_encoder=args.text_encoder,
         text_encoder_path=args.text_encoder_path, overrides=tuple(args.overrides),
         checkpoint_every=args.checkpoint_every, show_progress=not args.no_progress,

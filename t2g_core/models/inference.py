@@ -20,6 +20,7 @@ from t2g_core.errors import InputError
 from t2g_core.hand.base import rest_root_joint
 from t2g_core.models.canonical import canonical_rotation
 from t2g_core.models.diffusion import sampler
+from t2g_core.models.diffusion.model import NULL_PROMPT
 from t2g_core.models.grasp_codec import binarize_fingers
 from t2g_core.models.text_encoder import TextEncoder
 
@@ -80,11 +81,13 @@ def generate_grasps(
     seed: int | None = None,
     steps: int | None = None,
     eta: float = 0.0,
+    guidance: float | None = None,
     hand=None,
 ) -> np.ndarray:
     """``num`` grasp vectors (num, 66) float32 for ``prompt`` on a cloud (N, 3) m, in the input frame,
     finger-use dims thresholded to {0, 1}. Works for TextGraspDiff and the CVAE; ``steps``
-    and ``eta`` (diffusion only: ``sampler.sample``) set the reverse process. Deterministic for a ``seed``.
+    and ``eta`` (diffusion only: ``sampler.sample``) set the reverse process, ``guidance`` its
+    classifier-free guidance (None: the model's ``cfg.guidance``). Deterministic for a ``seed``.
 
     A model with ``canonical_frame`` samples in the cloud's canonical frame; turning its grasps
     back needs ``hand`` (the hand model the grasps are for: its root joint depends on the betas).
@@ -105,10 +108,18 @@ def generate_grasps(
         pts = pts @ turn
         nrm = None if nrm is None else nrm @ turn
     generator = None if seed is None else torch.Generator(device=device).manual_seed(int(seed))
-    cond = model.encode(pts, text_encoder.encode([prompt]).to(device), normals=nrm)
-    if model.kind == "diffusion":
+    w = model.cfg.guidance if model.kind == "diffusion" and guidance is None else guidance
+    if model.kind == "diffusion" and w != 1.0:
+        # one point-cloud encoding for both prompts: the user's and the part-free one
+        both = model.encode(pts, text_encoder.encode([prompt, NULL_PROMPT]).to(device), normals=nrm,
+                            cloud_index=torch.zeros(2, dtype=torch.long, device=device))
+        g = sampler.sample(model, both[:1], num, generator=generator, steps=steps, eta=eta, guidance=w,
+                           null_cond=both[1:])
+    elif model.kind == "diffusion":
+        cond = model.encode(pts, text_encoder.encode([prompt]).to(device), normals=nrm)
         g = sampler.sample(model, cond, num, generator=generator, steps=steps, eta=eta)
     else:
+        cond = model.encode(pts, text_encoder.encode([prompt]).to(device), normals=nrm)
         g = model.sample(cond, num, generator=generator)
     g = g.double().cpu().numpy()
     if canonical:

@@ -55,6 +55,7 @@ class PipelineConfig:
 
     diffusion_steps: int | None = FAST.diffusion_steps  # None: the model's T (100)
     eta: float = FAST.eta  # 0: deterministic DDIM, 1: DDPM (models.diffusion.sampler)
+    guidance: float | None = None  # classifier-free guidance scale; None: the diffusion model's cfg.guidance
     optim: OptimConfig = OptimConfig(iterations=FAST.opt_iterations, tolerance=FAST.opt_tolerance,
                                      window=FAST.opt_window, lr_pose=OptimConfig.lr_pose * FAST.opt_lr_scale,
                                      lr_betas=OptimConfig.lr_betas * FAST.opt_lr_scale,
@@ -208,7 +209,8 @@ class Text2Grasp:
         clock.restart()  # submitting is not a stage
         try:
             vec = generate_grasps(self.generator, self.text_encoder, pts, words, made, seed=rng_seed,
-                                  steps=sampling[0], eta=sampling[1], hand=self.hand)
+                                  steps=sampling[0], eta=sampling[1], guidance=self.config.guidance,
+                                  hand=self.hand)
             g = {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(vec).items()}
             clock.lap("diffusion")
         finally:

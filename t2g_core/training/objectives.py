@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
+from t2g_core.models.diffusion.model import NULL_PROMPT
 from t2g_core.models.diffusion.schedule import DiffusionSchedule
 from t2g_core.models.grasp_codec import unpack
 from t2g_core.models.text_encoder import TextBatch, TextEncoder
@@ -49,8 +50,14 @@ def pair_conditions(cloud_index: torch.Tensor, prompts: list[str]) -> tuple[torc
     return pair_cloud, [p for _, p in order], grasp_pair
 
 
-def prepare_grasps(batch: dict, text_encoder: TextEncoder, device: torch.device) -> GraspBatch:
+def prepare_grasps(batch: dict, text_encoder: TextEncoder, device: torch.device,
+                   text_dropout: float = 0.0) -> GraspBatch:
+    """The batch on ``device`` with its prompts encoded; ``text_dropout``: the share of (cloud, prompt)
+    pairs whose prompt becomes ``NULL_PROMPT`` (drawn from torch's global generator)."""
     pair_cloud, prompts, grasp_pair = pair_conditions(batch["cloud_index"], batch["prompts"])
+    if text_dropout > 0:
+        drop = (torch.rand(len(prompts)) < text_dropout).tolist()
+        prompts = [NULL_PROMPT if d else p for p, d in zip(prompts, drop)]
     return GraspBatch(
         batch["points"].to(device), batch["normals"].to(device), batch["grasps"].to(device),
         text_encoder.encode(prompts).to(device), pair_cloud.to(device), grasp_pair.to(device),

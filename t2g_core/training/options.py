@@ -17,6 +17,8 @@ class TrainOptions:
     ``view.num_points`` is replaced by the model's ``condition.num_points``.
     joint_loss_weight: diffusion only; > 0 adds the hand-joint distance term of
     ``objectives.DiffusionObjective`` (per cm^2) to the parameter loss.
+    text_dropout: diffusion only; the share of training prompts replaced by the part-free
+    ``NULL_PROMPT``, so that sampling can use classifier-free guidance.
     init: a model checkpoint (``model.pt``) to start from, config and weights
     (fine-tuning, e.g. with other view options); ``resume`` continues a run instead.
     """
@@ -35,6 +37,7 @@ class TrainOptions:
     view: ViewOptions = field(default_factory=ViewOptions)
     grasps_per_cloud: int = 8
     joint_loss_weight: float = 0.0
+    text_dropout: float = 0.0
     text_encoder: str = "minilm"
     text_encoder_path: str | None = None
     overrides: tuple[str, ...] = ()

@@ -40,6 +40,7 @@ from t2g_core.hand import load_hand
 from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
 from t2g_core.models.checkpoint import MODEL_KINDS, build_model, default_config, read_checkpoint, save_checkpoint
 from t2g_core.models.config import apply_overrides, from_dict
+from t2g_core.models.diffusion.model import NULL_PROMPT
 from t2g_core.models.grasp_codec import GraspNormalizer
 from t2g_core.models.text_encoder import load_text_encoder
 from t2g_core.training import distributed
@@ -94,7 +95,11 @@ class Trainer:
         self.train_set = self._dataset(self.train_split, opts.seed)
         # Validation views are drawn once (epoch 0, a fixed seed) so epochs compare.
         self.val_set = MemoDataset(self._dataset(self.val_split, opts.seed + 1)) if has_val else None
+        if not 0 <= opts.text_dropout < 1 or (opts.text_dropout and opts.kind != "diffusion"):
+            raise InputError("--text-dropout takes a share in [0, 1) and applies to diffusion only")
         prompts = training_prompts([s for s in (self.train_split, self.val_split) if s is not None], self.view)
+        if prompts and opts.text_dropout:
+            prompts.append(NULL_PROMPT)
         if prompts:
             self.text_encoder.preload(prompts)
         self.model = build_model(opts.kind, cfg)
@@ -106,7 +111,6 @@ class Trainer:
         objective = self._objective()
         self.objective = DistributedDataParallel(objective) if ctx.distributed else objective
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=opts.lr)
-        self.prepare = prepare_grasps if self.grasps else prepare_parts
         self.log: list[dict] = []
         self.best: float | None = None
         self.start_epoch = 0
@@ -164,6 +168,11 @@ class Trainer:
             pin_memory=self.ctx.device.type == "cuda",
         )
 
+    def _prepare(self, raw: dict, train: bool):
+        if not self.grasps:
+            return prepare_parts(raw, self.text_encoder, self.ctx.device)
+        return prepare_grasps(raw, self.text_encoder, self.ctx.device, self.opts.text_dropout if train else 0.0)
+
     # ------------------------------------------------------------------ checkpoints
     def _meta(self, epoch: int, metrics: dict) -> dict:
         manifest = read_manifest(self.opts.data)
@@ -178,6 +187,7 @@ class Trainer:
             "view": asdict(self.view),
             "grasps_per_cloud": self.opts.grasps_per_cloud,
             "joint_loss_weight": self.opts.joint_loss_weight,
+            "text_dropout": self.opts.text_dropout,
         }
         if self.grasps:
             norm = self.model.normalizer
@@ -225,7 +235,7 @@ class Trainer:
         total, steps, step_time = 0.0, 0, 0.0
         for raw in bar:
             t0 = time.perf_counter()
-            batch = self.prepare(raw, self.text_encoder, self.ctx.device)
+            batch = self._prepare(raw, train=True)
             loss, stats = self.objective(batch)
             self.optimizer.zero_grad(set_to_none=True)
             loss.backward()
@@ -244,7 +254,7 @@ class Trainer:
         objective.eval()
         loss_sum, iou_sum, n_batches, n_items = 0.0, 0.0, 0, 0
         for i, raw in enumerate(self._loader(self.val_set, 0, shuffle=False)):
-            batch = self.prepare(raw, self.text_encoder, self.ctx.device)
+            batch = self._prepare(raw, train=False)
             gen = torch.Generator().manual_seed(self.opts.seed * 7919 + i * 31 + self.ctx.rank)
             loss, _ = objective(batch, generator=gen)
             loss_sum, n_batches = loss_sum + loss.item(), n_batches + 1

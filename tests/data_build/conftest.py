@@ -7,7 +7,6 @@ import pytest
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
-from t2g_core.data.build import build_dataset  # noqa: E402
 from t2g_core.data.presets import BuildPreset  # noqa: E402
 
 # Two mugs (train, val): enough to exercise every stage; the real presets only add objects.
@@ -21,11 +20,9 @@ def small_preset() -> BuildPreset:
 
 
 @pytest.fixture(scope="session")
-def built(tmp_path_factory) -> tuple:
-    """(dataset folder, manifest) of the SMALL preset."""
-    out = tmp_path_factory.mktemp("small_dataset")
-    manifest = build_dataset(SMALL, out, workers=0, seed=3, progress=False)
-    return out, manifest
+def built(build_once) -> tuple:
+    """(dataset folder, manifest) of the SMALL preset; tests read it, never write into it."""
+    return build_once(SMALL, seed=3)
 
 
 @pytest.fixture(scope="session")

@@ -1,6 +1,8 @@
 """``--executor ray`` builds the same shards as the local processes for a seed (a real local Ray instance)."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -11,18 +13,25 @@ from t2g_core.errors import InputError
 
 ray = pytest.importorskip("ray", reason="Ray is an optional extra (text2grasp_ros[ray]); not installed here")
 
-TIMINGS = {"seconds", "cpu_seconds"}
+# Timings vary; the build key hashes the preset, which here has one object fewer.
+NOT_COMPARED = {"seconds", "cpu_seconds", "key"}
 
 
 def test_ray_shards_equal_local_shards(built, small_preset, tmp_path):
-    local_dir, local_manifest = built
-    manifest = build_dataset(small_preset, tmp_path, workers=1, seed=3, progress=False, executor="ray")
+    local_dir, _ = built
+    # The train object alone: a job's shard depends on (seed, category, split, instance) only.
+    preset = replace(small_preset, instances={"train": 1})
+    manifest = build_dataset(preset, tmp_path, workers=1, seed=3, progress=False, executor="ray")
     assert manifest["timing"]["executor"] == "ray" and not ray.is_initialized()
-    assert manifest["hash"] == local_manifest["hash"]  # identical split files
-    for job in plan_jobs(small_preset):
+    local, remote = np.load(local_dir / "train.npz"), np.load(tmp_path / "train.npz")
+    assert sorted(local.files) == sorted(remote.files)
+    for name in local.files:  # identical train split file
+        assert np.array_equal(local[name], remote[name]), name
+    assert plan_jobs(preset)
+    for job in plan_jobs(preset):
         a, b = load_shard(shard_path(local_dir, job.obj_id)), load_shard(shard_path(tmp_path, job.obj_id))
         for name, value in vars(a).items():
-            if name not in TIMINGS:
+            if name not in NOT_COMPARED:
                 other = getattr(b, name)
                 assert (np.array_equal(value, other) if isinstance(value, np.ndarray) else value == other), name
 

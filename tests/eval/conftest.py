@@ -7,7 +7,6 @@ import pytest
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
 
-from t2g_core.data.build import build_dataset  # noqa: E402
 from t2g_core.data.presets import BuildPreset  # noqa: E402
 
 # The tiny preset takes ~2 minutes; one test and one unseen object exercise every row in ~20 s.
@@ -15,16 +14,10 @@ EVAL_SMALL = BuildPreset("eval_small", ("mug",), ("spatula",), {"test": 1, "unse
                          candidates_per_part=8, max_rounds=2, iterations=60)
 
 
-def _build(tmp_path_factory, preset: BuildPreset):
-    out = tmp_path_factory.mktemp(preset.name)
-    build_dataset(preset, out, workers=0, seed=5, progress=False)
-    return out
-
-
 @pytest.fixture(scope="session")
-def eval_data(tmp_path_factory):
+def eval_data(build_once):
     """Folder of the EVAL_SMALL dataset, built once per session."""
-    return _build(tmp_path_factory, EVAL_SMALL)
+    return build_once(EVAL_SMALL, seed=5)[0]
 
 
 # Objects only (no grasps) for the segmentation eval: builds in about a second.
@@ -32,6 +25,6 @@ SEG_SMALL = BuildPreset("seg_small", ("mug", "knife"), ("spatula",), {"test": 1,
 
 
 @pytest.fixture(scope="session")
-def seg_data(tmp_path_factory):
+def seg_data(build_once):
     """Folder of the SEG_SMALL dataset (one test mug and knife, one unseen spatula), built once per session."""
-    return _build(tmp_path_factory, SEG_SMALL)
+    return build_once(SEG_SMALL, seed=5)[0]

@@ -42,6 +42,18 @@ def test_grasps_are_in_the_input_frame_and_deterministic(kind, encoder, cloud, h
     np.testing.assert_allclose(b[:, :58], a[:, :58], atol=1e-4)
 
 
+def test_guidance_defaults_to_the_models_and_changes_the_grasps(encoder, cloud, hand, tiny_model):
+    model = tiny_model("diffusion").eval()
+    assert model.cfg.guidance == 1.0
+    run = dict(seed=3, steps=5, hand=hand)
+    plain = generate_grasps(model, encoder, cloud, PROMPT, 6, **run)
+    np.testing.assert_array_equal(plain, generate_grasps(model, encoder, cloud, PROMPT, 6, guidance=1.0, **run))
+    guided = generate_grasps(model, encoder, cloud, PROMPT, 6, guidance=3.0, **run)
+    assert guided.shape == (6, 66) and not np.allclose(guided[:, :61], plain[:, :61])
+    model.cfg.guidance = 3.0  # a checkpoint's config sets the default (the factory makes a new model)
+    np.testing.assert_array_equal(guided, generate_grasps(model, encoder, cloud, PROMPT, 6, **run))
+
+
 @pytest.mark.parametrize("kind", ["diffusion", "vae"])
 def test_a_canonical_frame_model_turns_its_grasps_with_the_cloud(kind, encoder, hand, tiny_model):
     rng = np.random.default_rng(1)

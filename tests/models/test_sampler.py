@@ -154,3 +154,30 @@ def test_bad_condition_rows_are_rejected(trained):
     model, cond, _ = trained
     with pytest.raises(ValueError):
         sample(model, cond.expand(3, -1, -1), 5)
+
+
+class ConditionOracle(GaussianOracle):
+    """Predicts g0 = the condition's one number in every dim, whatever g_t: the chain ends on it."""
+
+    def forward(self, g_t, t, cond, cond_index=None):
+        rows = cond[:, 0, 0] if cond_index is None else cond[cond_index, 0, 0]
+        return rows[:, None].expand(-1, 66) + 0 * g_t
+
+
+@pytest.mark.parametrize("steps, eta", [(10, 0.0), (None, 1.0)])
+def test_guidance_extrapolates_from_the_part_free_prediction(steps, eta):
+    cond, null = torch.full((1, 1, 1), 2.0), torch.full((1, 1, 1), 0.5)
+    kw = dict(steps=steps, eta=eta, generator=torch.Generator().manual_seed(0))
+    plain = sample(ConditionOracle(), cond, 8, **kw)
+    torch.testing.assert_close(plain, torch.full((8, 66), 2.0))
+    guided = sample(ConditionOracle(), cond, 8, guidance=3.0, null_cond=null, **kw)
+    torch.testing.assert_close(guided, torch.full((8, 66), 0.5 + 3.0 * (2.0 - 0.5)))  # u + w (c - u)
+    part_free = sample(ConditionOracle(), cond, 8, guidance=0.0, null_cond=null, **kw)
+    torch.testing.assert_close(part_free, torch.full((8, 66), 0.5))
+    per_grasp = sample(ConditionOracle(), torch.arange(8.0).view(8, 1, 1), 8, guidance=2.0,
+                       null_cond=torch.zeros(8, 1, 1), **kw)
+    torch.testing.assert_close(per_grasp, (2.0 * torch.arange(8.0))[:, None].expand(8, 66))
+    with pytest.raises(ValueError, match="null_cond"):
+        sample(ConditionOracle(), cond, 8, guidance=2.0)
+    with pytest.raises(InputError, match="guidance"):
+        sample(ConditionOracle(), cond, 8, guidance=-1.0, null_cond=null)

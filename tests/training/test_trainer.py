@@ -107,3 +107,32 @@ def test_training_with_the_joint_term_records_it(tiny_data, model_overrides, tmp
     assert meta["joint_loss_weight"] == 0.03
     with pytest.raises(InputError, match="diffusion only"):
         train(options("vae", tiny_data, tmp_path / "vae", model_overrides, epochs=1, joint_loss_weight=0.03))
+
+
+def test_text_dropout_swaps_whole_pairs_for_the_part_free_prompt(tiny_data, model_overrides, tmp_path):
+    from t2g_core.models.diffusion.model import NULL_PROMPT
+    from t2g_core.models.text_encoder import TextBatch
+    from t2g_core.training.objectives import prepare_grasps
+
+    class Recorder:
+        def encode(self, prompts):
+            self.prompts = list(prompts)
+            return TextBatch(torch.zeros(len(prompts), 1, 2), torch.ones(len(prompts), 1, dtype=torch.bool),
+                             torch.zeros(len(prompts), 2))
+
+    batch = {"cloud_index": torch.arange(400) // 2, "prompts": [f"grasp part {i // 2}" for i in range(400)],
+             "points": torch.zeros(200, 4, 3), "normals": torch.zeros(200, 4, 3), "grasps": torch.zeros(400, 66)}
+    enc = Recorder()
+    torch.manual_seed(0)
+    out = prepare_grasps(batch, enc, torch.device("cpu"), text_dropout=0.25)
+    assert len(enc.prompts) == 200 and out.grasp_pair.tolist() == (torch.arange(400) // 2).tolist()
+    dropped = sum(p == NULL_PROMPT for p in enc.prompts)
+    assert 30 <= dropped <= 70  # about a quarter of the 200 pairs
+    assert all(p in (NULL_PROMPT, f"grasp part {i}") for i, p in enumerate(enc.prompts))
+    prepare_grasps(batch, enc, torch.device("cpu"))
+    assert NULL_PROMPT not in enc.prompts
+    summary = train(options("diffusion", tiny_data, tmp_path, model_overrides, epochs=1, text_dropout=0.2))
+    assert summary["epochs"][0]["train_loss"] > 0
+    assert load_checkpoint(tmp_path / "model.pt")[1]["text_dropout"] == 0.2
+    with pytest.raises(InputError, match="diffusion only"):
+        train(options("segnet", tiny_data, tmp_path / "seg", model_overrides, epochs=1, text_dropout=0.2))

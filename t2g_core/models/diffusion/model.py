@@ -13,6 +13,11 @@ from t2g_core.models.diffusion.schedule import ScheduleConfig
 from t2g_core.models.grasp_codec import GraspNormalizer
 
 
+# The part-free prompt: training with text dropout puts it in place of a share of the prompts, and
+# classifier-free guidance steers samples from its prediction towards the named part's.
+NULL_PROMPT = "grasp the object"
+
+
 def default_denoiser() -> TransformerConfig:
     """The shipped denoiser's size: 4 grasp tokens and 3 layers (the model card gives its cost and accuracy)."""
     return TransformerConfig(num_tokens=4, layers=3)
@@ -24,6 +29,8 @@ class TextGraspDiffConfig:
     denoiser: TransformerConfig = field(default_factory=default_denoiser)
     schedule: ScheduleConfig = field(default_factory=ScheduleConfig)
     canonical_frame: bool = False  # cloud and grasps in the cloud's canonical frame (models.canonical)
+    # classifier-free guidance scale sampling uses by default (1: none; > 1 needs training with text dropout)
+    guidance: float = 1.0
 
 
 class TextGraspDiff(Conditioned):

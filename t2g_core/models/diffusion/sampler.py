@@ -10,6 +10,10 @@ DDPM sampler. Fewer steps make the samples slightly less spread than the
 data (tests/models/test_sampler.py measures it on Gaussian data).
 Deterministic for a seeded ``torch.Generator`` on the device the model runs
 on (CPU or CUDA).
+
+Classifier-free guidance (Ho & Salimans 2022) with ``guidance`` w != 1 and a
+part-free condition u (the cloud with ``NULL_PROMPT``): each step's g0 is
+u's prediction + w (the prompt's - u's), both from one network call.
 """
 from __future__ import annotations
 
@@ -32,12 +36,16 @@ def sample(
     generator: torch.Generator | None = None,
     steps: int | None = None,
     eta: float = 0.0,
+    guidance: float = 1.0,
+    null_cond: torch.Tensor | None = None,
 ) -> torch.Tensor:
     """Draw ``num`` grasps for one condition.
 
     cond: (1, M, C) condition tokens (``model.encode``), or (num, M, C).
     steps: network calls, 1 .. T (default: the schedule's T).
     eta: 0 = deterministic DDIM (default), 1 = DDPM posterior sampling, in between DDIM's family.
+    guidance: classifier-free guidance scale (1 = none); other values need ``null_cond``, the
+    part-free condition shaped like ``cond``.
     -> (num, 66) grasp vectors in raw units (denormalised) in the frame of the
     encoded cloud; finger dims are continuous (threshold them with
     ``grasp_codec.binarize_fingers``). Bad ``steps`` or ``eta``: InputError.
@@ -45,11 +53,31 @@ def sample(
     if num < 1:
         raise ValueError(f"num must be >= 1, got {num}")
     schedule = sampling_schedule(model.cfg.schedule, steps, eta)
-    denoise = prepare_denoiser(model, cond, schedule.timesteps, condition_index(cond, num))
+    check_guidance(guidance)
+    index = condition_index(cond, num)
+    if index is None:
+        index = torch.arange(num, device=cond.device)
+    if guidance != 1.0:
+        if null_cond is None or null_cond.shape != cond.shape:
+            raise ValueError("guidance != 1 needs null_cond shaped like cond")
+        cond, index = torch.cat([cond, null_cond]), torch.cat([index, index + len(cond)])
+    denoise = prepare_denoiser(model, cond, schedule.timesteps, index)
     g = torch.randn(num, GRASP_DIM, generator=generator, device=cond.device, dtype=cond.dtype)
     for i in reversed(range(len(schedule))):
-        g = schedule.step(denoise(g, i), i, g, generator=generator, eta=eta)
+        if guidance == 1.0:
+            pred = denoise(g, i)
+        else:
+            with_text, part_free = denoise(torch.cat([g, g]), i).chunk(2)
+            pred = torch.lerp(part_free, with_text, guidance)
+        g = schedule.step(pred, i, g, generator=generator, eta=eta)
     return model.normalizer.denormalize(g)
+
+
+def check_guidance(guidance: float) -> None:
+    """InputError unless ``guidance`` is a finite number >= 0 (1 = no guidance)."""
+    if isinstance(guidance, bool) or not isinstance(guidance, (int, float, np.floating)) \
+            or not 0.0 <= float(guidance) < 100.0:
+        raise InputError(f"guidance must be a number from 0 to 100 (1 = none), got {guidance!r}")
 
 
 def sampling_schedule(cfg: ScheduleConfig, steps: int | None = None, eta: float = 0.0) -> DiffusionSchedule:
