@@ -50,6 +50,8 @@ def register(sub) -> None:
     p = sub.add_parser("synthesize", help="grasps for a mesh or point cloud and a prompt naming the part")
     add_input_args(p)
     p.add_argument("--num", type=int, default=20, help="number of grasps (default 20)")
+    p.add_argument("--guidance", type=float, default=None,
+                   help="classifier-free guidance scale of the diffusion, 1 = none (default: the checkpoint's)")
     p.add_argument("--top", type=int, default=4, help="grasps drawn in the picture and the GLB")
     p.add_argument("--gripper", action="store_true",
                    help="also draw each grasp's parallel-jaw gripper grasp in the picture and the GLB")
@@ -63,7 +65,8 @@ def run_synthesize(args) -> int:
     from t2g_core.viz.grasps import export_grasps_glb, render_grasps
 
     points = load_input(args)
-    gs = load_pipeline(args).synthesize(points, args.prompt, args.num, seed=args.seed, category=args.category)
+    gs = load_pipeline(args).synthesize(points, args.prompt, args.num, seed=args.seed, category=args.category,
+                                          guidance=args.guidance)
     out = Path(args.out)
     png = render_grasps(gs, out / "grasps.png", top=args.top, gripper=args.gripper)
     glb = export_grasps_glb(gs, out / "grasps.glb", top=args.top, gripper=args.gripper)

@@ -15,7 +15,8 @@ class EvalPreset:
     all), picked round-robin over categories. grasps_per_object: grasps made
     per object, the prompts cycling over its parts. rows: the rows computed.
     diffusion_steps / opt_iterations: None keeps the pipeline's defaults
-    (T = 100, 200 iterations). input_points: points sampled from each mesh
+    (T = 100, 200 iterations); guidance: None keeps the diffusion checkpoint's.
+    input_points: points sampled from each mesh
     as the input cloud. picture_objects: objects shown in the picture.
     data_dir: the dataset folder read when neither ``--data`` nor
     ``$T2G_DATA`` names one (relative to the working directory).
@@ -30,6 +31,7 @@ class EvalPreset:
     rows: tuple[str, ...] = ROWS
     diffusion_steps: int | None = None
     opt_iterations: int | None = None
+    guidance: float | None = None
     input_points: int = 2048
     picture_objects: int = 4
     data_dir: str = "data_cache/default"
@@ -40,6 +42,8 @@ class EvalPreset:
             value = getattr(self, name)
             if value is not None and value < (0 if name == "opt_iterations" else 1):
                 raise InputError(f"{name} must be positive (or unset), got {value}")
+        if self.guidance is not None and not 0.0 <= self.guidance < 100.0:
+            raise InputError(f"guidance must be from 0 to 100 (1 = none), got {self.guidance}")
         if self.grasps_per_object < 1 or self.input_points < 100 or self.picture_objects < 0:
             raise InputError("grasps_per_object must be >= 1, input_points >= 100 and picture_objects >= 0")
 

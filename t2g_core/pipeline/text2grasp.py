@@ -36,7 +36,7 @@ from t2g_core.gripper import GripperConfig, gripper_grasps
 from t2g_core.hand import load_hand
 from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
 from t2g_core.models.checkpoint import load_checkpoint
-from t2g_core.models.diffusion.sampler import sampling_schedule
+from t2g_core.models.diffusion.sampler import check_guidance, sampling_schedule
 from t2g_core.models.grasp_codec import unpack
 from t2g_core.models.inference import generate_grasps, segment_part, segment_parts
 from t2g_core.models.text_encoder import load_text_encoder
@@ -141,13 +141,15 @@ class Text2Grasp:
                    category: str | None = None, opt_mode: str | None = None,
                    opt_iterations: int | None = None, diffusion_steps: int | None = None,
                    canonical_prompt: bool | None = None, candidates_per_grasp: int | None = None,
-                   preset: str | None = None, eta: float | None = None) -> GraspSet:
+                   preset: str | None = None, eta: float | None = None,
+                   guidance: float | None = None) -> GraspSet:
         """Grasps for ``prompt`` on ``points`` (N, 3) m, any frame; ranked best first (see scoring.rank_key).
 
         ``category`` is a hint when the prompt does not name the object. ``preset`` ("fast",
         "paper") takes that preset's sampler and optimiser settings for this call instead of the
-        config's; ``diffusion_steps``, ``eta``, ``opt_iterations``, ``candidates_per_grasp`` and
-        ``canonical_prompt`` then override single ``PipelineConfig`` fields of those names.
+        config's; ``diffusion_steps``, ``eta``, ``guidance``, ``opt_iterations``,
+        ``candidates_per_grasp`` and ``canonical_prompt`` then override single ``PipelineConfig``
+        fields of those names.
         Raises ``InputError`` for bad input (message says what to change).
         """
         if not isinstance(num_grasps, (int, np.integer)) or not 1 <= int(num_grasps) <= 1024:
@@ -164,9 +166,11 @@ class Text2Grasp:
             optim = replace(optim, mode=opt_mode or optim.mode,
                             iterations=optim.iterations if opt_iterations is None else int(opt_iterations))
         sampling = (config.diffusion_steps if diffusion_steps is None else diffusion_steps,
-                    config.eta if eta is None else eta)
+                    config.eta if eta is None else eta, config.guidance if guidance is None else guidance)
         if self.generator.kind == "diffusion":
-            sampling_schedule(self.generator.cfg.schedule, *sampling)  # checks them before any work
+            sampling_schedule(self.generator.cfg.schedule, *sampling[:2])  # checks them before any work
+            if sampling[2] is not None:
+                check_guidance(sampling[2])
         with self._lock, _intra_op_threads(self.config.num_threads):
             return self._run(points, prompt, int(num_grasps), seed, category, optim, sampling, canonical_prompt,
                              int(candidates))
@@ -183,7 +187,8 @@ class Text2Grasp:
         return PartMask(points=pts, probability=prob, prompt=prompt, part=part, category=category)
 
     # ------------------------------------------------------------------ stages
-    def _run(self, points, prompt, num, seed, category, optim: OptimConfig, sampling: tuple[int | None, float],
+    def _run(self, points, prompt, num, seed, category, optim: OptimConfig,
+             sampling: tuple[int | None, float, float | None],
              canonical: bool | None, candidates: int) -> GraspSet:
         start = time.perf_counter()
         timings: dict[str, float] = {}
@@ -209,8 +214,7 @@ class Text2Grasp:
         clock.restart()  # submitting is not a stage
         try:
             vec = generate_grasps(self.generator, self.text_encoder, pts, words, made, seed=rng_seed,
-                                  steps=sampling[0], eta=sampling[1], guidance=self.config.guidance,
-                                  hand=self.hand)
+                                  steps=sampling[0], eta=sampling[1], guidance=sampling[2], hand=self.hand)
             g = {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(vec).items()}
             clock.lap("diffusion")
         finally:

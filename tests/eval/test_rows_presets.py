@@ -55,3 +55,6 @@ def test_presets():
         get_preset("medium")
     with pytest.raises(InputError):
         quick.with_overrides(grasps_per_object=0)
+    assert quick.guidance is None and quick.with_overrides(guidance=2.0).guidance == 2.0
+    with pytest.raises(InputError, match="guidance"):
+        quick.with_overrides(guidance=-1.0)

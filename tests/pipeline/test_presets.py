@@ -57,10 +57,20 @@ def test_a_pipeline_loaded_with_a_preset_keeps_it(checkpoints):
 @pytest.mark.parametrize("kwargs, match", [
     (dict(preset="quick"), "preset"), (dict(diffusion_steps=0), "from 1 to 100"),
     (dict(diffusion_steps=101), "from 1 to 100"), (dict(eta=2.0), "eta"), (dict(opt_iterations=-1), "opt_iterations"),
+    (dict(guidance=-0.5), "guidance"), (dict(guidance=float("nan")), "guidance"),
 ])
 def test_bad_settings_are_input_errors(pipe, mug_cloud, kwargs, match):
     with pytest.raises(InputError, match=match):
         pipe.synthesize(mug_cloud, PROMPT, 2, seed=0, **kwargs)
+
+
+def test_guidance_per_call_changes_the_sampled_grasps(pipe, mug_cloud):
+    run = dict(seed=0, opt_mode="none")
+    plain = pipe.synthesize(mug_cloud, PROMPT, 3, **run)
+    same = pipe.synthesize(mug_cloud, PROMPT, 3, guidance=1.0, **run)
+    guided = pipe.synthesize(mug_cloud, PROMPT, 3, guidance=2.5, **run)
+    np.testing.assert_array_equal(plain.transl, same.transl)
+    assert not np.allclose(plain.transl, guided.transl)
 
 
 def test_devices_are_checked_up_front():
