@@ -31,6 +31,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--diffusion-steps", type=int, default=None, help="reverse diffusion steps (default: the settings')")
     p.add_argument("--guidance", type=float, default=None,
                    help="classifier-free guidance scale of the diffusion (default: the checkpoint's)")
+    p.add_argument("--candidates-per-grasp", type=int, default=None,
+                   help="grasps optimised per grasp returned (default: the settings preset's)")
     p.add_argument("--settings", default="fast",
                    help="pipeline settings presets of the model rows, comma-separated (fast, paper; default fast); "
                    "with several, each model row is computed per preset and named ROW@preset")
@@ -65,7 +67,8 @@ def run(args: argparse.Namespace) -> int:
 
     preset = get_preset(args.preset).with_overrides(
         max_objects=args.objects, max_unseen_objects=args.unseen_objects, grasps_per_object=args.grasps,
-        opt_iterations=args.opt_iterations, diffusion_steps=args.diffusion_steps, guidance=args.guidance)
+        opt_iterations=args.opt_iterations, diffusion_steps=args.diffusion_steps, guidance=args.guidance,
+        candidates_per_grasp=args.candidates_per_grasp)
     data = preset_data_dir(preset, args.data, progress=not args.no_progress)
     result = run_eval(data, preset=preset, rows=parse_rows(args.rows), checkpoints=args.checkpoints,
                       seed=args.seed, hand=args.hand, mano_path=args.mano_path, progress=not args.no_progress,

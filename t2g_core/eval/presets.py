@@ -15,7 +15,8 @@ class EvalPreset:
     all), picked round-robin over categories. grasps_per_object: grasps made
     per object, the prompts cycling over its parts. rows: the rows computed.
     diffusion_steps / opt_iterations: None keeps the pipeline's defaults
-    (T = 100, 200 iterations); guidance: None keeps the diffusion checkpoint's.
+    (T = 100, 200 iterations); guidance: None keeps the diffusion checkpoint's;
+    candidates_per_grasp: None keeps the settings preset's.
     input_points: points sampled from each mesh
     as the input cloud. picture_objects: objects shown in the picture.
     data_dir: the dataset folder read when neither ``--data`` nor
@@ -32,13 +33,15 @@ class EvalPreset:
     diffusion_steps: int | None = None
     opt_iterations: int | None = None
     guidance: float | None = None
+    candidates_per_grasp: int | None = None
     input_points: int = 2048
     picture_objects: int = 4
     data_dir: str = "data_cache/default"
     data_build: str | None = None
 
     def __post_init__(self) -> None:
-        for name in ("max_objects", "max_unseen_objects", "diffusion_steps", "opt_iterations"):
+        for name in ("max_objects", "max_unseen_objects", "diffusion_steps", "opt_iterations",
+                     "candidates_per_grasp"):
             value = getattr(self, name)
             if value is not None and value < (0 if name == "opt_iterations" else 1):
                 raise InputError(f"{name} must be positive (or unset), got {value}")

@@ -267,7 +267,7 @@ def _model_row(pipe, spec: RowSpec, settings: SettingsPreset, objects, cfg: Eval
                 res = pipe.synthesize(view.points, prompt, int(count),
                                       requests.request_seed(obj, part, seed, spec.split), opt_mode=spec.opt_mode,
                                       opt_iterations=cfg.opt_iterations, diffusion_steps=cfg.diffusion_steps,
-                                      guidance=cfg.guidance,
+                                      guidance=cfg.guidance, candidates_per_grasp=cfg.candidates_per_grasp,
                                       canonical_prompt=spec.canonical_prompts, preset=settings)
             except InputError as exc:  # e.g. the segmenter finds no such part on this cloud
                 failed.append({"object": obj.obj_id, "prompt": prompt, "grasps": int(count), "error": str(exc)})

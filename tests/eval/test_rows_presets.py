@@ -56,5 +56,8 @@ def test_presets():
     with pytest.raises(InputError):
         quick.with_overrides(grasps_per_object=0)
     assert quick.guidance is None and quick.with_overrides(guidance=2.0).guidance == 2.0
+    assert quick.candidates_per_grasp is None and quick.with_overrides(candidates_per_grasp=3).candidates_per_grasp == 3
+    with pytest.raises(InputError, match="candidates_per_grasp"):
+        quick.with_overrides(candidates_per_grasp=0)
     with pytest.raises(InputError, match="guidance"):
         quick.with_overrides(guidance=-1.0)
