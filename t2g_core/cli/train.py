@@ -65,7 +65,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    f"default {TRAIN['grasps_per_cloud']})")
     p.add_argument("--joint-loss-weight", type=float, default=TRAIN["joint_loss_weight"],
                    help="diffusion: weight of the hand-joint distance term (cm^2, weighted by the signal "
-                   f"level) beside the parameter loss (default {TRAIN['joint_loss_weight']}: off)")
+                   f"level) beside the parameter loss (default {TRAIN['joint_loss_weight']}; 0: off)")
     p.add_argument("--text-dropout", type=float, default=TRAIN["text_dropout"],
                    help="diffusion: share of training prompts replaced by the part-free prompt, for "
                    f"classifier-free guidance at sampling (default {TRAIN['text_dropout']})")

@@ -15,10 +15,10 @@ class TrainOptions:
     clouds), clouds per step for segnet; per process. overrides: model config
     ``key=value`` strings (``t2g_core.models.config.apply_overrides``);
     ``view.num_points`` is replaced by the model's ``condition.num_points``.
-    joint_loss_weight: diffusion only; > 0 adds the hand-joint distance term of
-    ``objectives.DiffusionObjective`` (per cm^2) to the parameter loss.
-    text_dropout: diffusion only; the share of training prompts replaced by the part-free
-    ``NULL_PROMPT``, so that sampling can use classifier-free guidance.
+    joint_loss_weight: > 0 adds the hand-joint distance term of ``objectives.DiffusionObjective``
+    (per cm^2) to the parameter loss. text_dropout: the share of training prompts replaced by the
+    part-free ``NULL_PROMPT``, so that sampling can use classifier-free guidance. Both are the
+    shipped TextGraspDiff's settings and apply to diffusion only (the other kinds ignore them).
     init: a model checkpoint (``model.pt``) to start from, config and weights
     (fine-tuning, e.g. with other view options); ``resume`` continues a run instead.
     """
@@ -36,8 +36,8 @@ class TrainOptions:
     workers: int = 0
     view: ViewOptions = field(default_factory=ViewOptions)
     grasps_per_cloud: int = 8
-    joint_loss_weight: float = 0.0
-    text_dropout: float = 0.0
+    joint_loss_weight: float = 0.03
+    text_dropout: float = 0.1
     text_encoder: str = "minilm"
     text_encoder_path: str | None = None
     overrides: tuple[str, ...] = ()

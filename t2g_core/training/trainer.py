@@ -95,10 +95,13 @@ class Trainer:
         self.train_set = self._dataset(self.train_split, opts.seed)
         # Validation views are drawn once (epoch 0, a fixed seed) so epochs compare.
         self.val_set = MemoDataset(self._dataset(self.val_split, opts.seed + 1)) if has_val else None
-        if not 0 <= opts.text_dropout < 1 or (opts.text_dropout and opts.kind != "diffusion"):
-            raise InputError("--text-dropout takes a share in [0, 1) and applies to diffusion only")
+        if not 0 <= opts.text_dropout < 1 or opts.joint_loss_weight < 0:
+            raise InputError("--text-dropout takes a share in [0, 1) and --joint-loss-weight a value >= 0")
+        diffusion = opts.kind == "diffusion"  # the other kinds ignore both
+        self.joint_loss_weight = opts.joint_loss_weight if diffusion else 0.0
+        self.text_dropout = opts.text_dropout if diffusion else 0.0
         prompts = training_prompts([s for s in (self.train_split, self.val_split) if s is not None], self.view)
-        if prompts and opts.text_dropout:
+        if prompts and self.text_dropout:
             prompts.append(NULL_PROMPT)
         if prompts:
             self.text_encoder.preload(prompts)
@@ -116,11 +119,9 @@ class Trainer:
         self.start_epoch = 0
 
     def _objective(self):
-        weight = self.opts.joint_loss_weight
+        weight = self.joint_loss_weight
         if weight == 0:
             return OBJECTIVES[self.opts.kind](self.model)
-        if self.opts.kind != "diffusion" or weight < 0:
-            raise InputError("--joint-loss-weight takes a value >= 0 and applies to diffusion only")
         hands = self.train_split.hand_names()
         if len(hands) != 1:
             raise InputError(f"--joint-loss-weight needs grasps of one hand; {self.opts.data} has {hands}")
@@ -171,7 +172,7 @@ class Trainer:
     def _prepare(self, raw: dict, train: bool):
         if not self.grasps:
             return prepare_parts(raw, self.text_encoder, self.ctx.device)
-        return prepare_grasps(raw, self.text_encoder, self.ctx.device, self.opts.text_dropout if train else 0.0)
+        return prepare_grasps(raw, self.text_encoder, self.ctx.device, self.text_dropout if train else 0.0)
 
     # ------------------------------------------------------------------ checkpoints
     def _meta(self, epoch: int, metrics: dict) -> dict:
@@ -186,8 +187,8 @@ class Trainer:
             "seed": self.opts.seed,
             "view": asdict(self.view),
             "grasps_per_cloud": self.opts.grasps_per_cloud,
-            "joint_loss_weight": self.opts.joint_loss_weight,
-            "text_dropout": self.opts.text_dropout,
+            "joint_loss_weight": self.joint_loss_weight,
+            "text_dropout": self.text_dropout,
         }
         if self.grasps:
             norm = self.model.normalizer

@@ -15,6 +15,10 @@ def options(kind, data, out, overrides, **kw):
     kw.setdefault("batch_size", 16)
     kw.setdefault("lr", 3e-3)
     kw.setdefault("view", ViewOptions(rotate=kind != "segnet", partial_prob=0.0, text_style="template"))
+    # The toy grasps are random poses, not hands on an object: the joint term and text dropout
+    # are tested on their own below.
+    kw.setdefault("joint_loss_weight", 0.0)
+    kw.setdefault("text_dropout", 0.0)
     return TrainOptions(kind=kind, data=data, out=out, overrides=overrides[kind], show_progress=False, **kw)
 
 
@@ -101,12 +105,17 @@ def test_joint_term_measures_hand_joint_distance_in_cm2(tiny_data, model_overrid
 
 
 def test_training_with_the_joint_term_records_it(tiny_data, model_overrides, tmp_path):
-    summary = train(options("diffusion", tiny_data, tmp_path, model_overrides, epochs=2, joint_loss_weight=0.03))
-    assert all(e["train_loss"] > 0 for e in summary["epochs"])
+    summary = train(options("diffusion", tiny_data, tmp_path, model_overrides, epochs=6, lr=1e-3,
+                            joint_loss_weight=0.03))
+    log = [e["val_loss"] for e in summary["epochs"]]
+    assert log[-1] < 0.9 * log[0], log  # the toy grasps' joints are noisy targets: a slow fall
     _, meta = load_checkpoint(tmp_path / "model.pt")
     assert meta["joint_loss_weight"] == 0.03
-    with pytest.raises(InputError, match="diffusion only"):
-        train(options("vae", tiny_data, tmp_path / "vae", model_overrides, epochs=1, joint_loss_weight=0.03))
+    vae = train(options("vae", tiny_data, tmp_path / "vae", model_overrides, epochs=1, joint_loss_weight=0.03))
+    assert load_checkpoint(tmp_path / "vae" / "model.pt")[1]["joint_loss_weight"] == 0.0  # diffusion only
+    assert vae["epochs"][0]["train_loss"] > 0
+    with pytest.raises(InputError, match="joint-loss-weight"):
+        train(options("diffusion", tiny_data, tmp_path / "bad", model_overrides, epochs=1, joint_loss_weight=-1.0))
 
 
 def test_text_dropout_swaps_whole_pairs_for_the_part_free_prompt(tiny_data, model_overrides, tmp_path):
@@ -134,5 +143,5 @@ def test_text_dropout_swaps_whole_pairs_for_the_part_free_prompt(tiny_data, mode
     summary = train(options("diffusion", tiny_data, tmp_path, model_overrides, epochs=1, text_dropout=0.2))
     assert summary["epochs"][0]["train_loss"] > 0
     assert load_checkpoint(tmp_path / "model.pt")[1]["text_dropout"] == 0.2
-    with pytest.raises(InputError, match="diffusion only"):
-        train(options("segnet", tiny_data, tmp_path / "seg", model_overrides, epochs=1, text_dropout=0.2))
+    with pytest.raises(InputError, match="text-dropout"):
+        train(options("diffusion", tiny_data, tmp_path / "bad", model_overrides, epochs=1, text_dropout=1.0))
