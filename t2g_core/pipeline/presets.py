@@ -44,7 +44,7 @@ class SettingsPreset:
 
 
 FAST = SettingsPreset("fast", diffusion_steps=10, eta=0.0, opt_iterations=100, opt_tolerance=0.01, opt_window=10,
-                      opt_lr_scale=2.0, candidates_per_grasp=2)
+                      opt_lr_scale=2.0, candidates_per_grasp=3)
 PAPER = SettingsPreset("paper", diffusion_steps=None, eta=1.0, opt_iterations=200, opt_tolerance=0.0,
                        opt_window=10, opt_lr_scale=1.0, candidates_per_grasp=2)
 PRESETS: dict[str, SettingsPreset] = {p.name: p for p in (FAST, PAPER)}

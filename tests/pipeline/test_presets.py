@@ -20,7 +20,7 @@ def test_the_default_config_is_the_fast_preset_and_paper_is_the_papers_procedure
     assert paper.candidates_per_grasp == 2 and paper.optim.mode == "finger_part"
     fast = PipelineConfig()
     assert fast.eta == 0.0 and fast.diffusion_steps < 100 and fast.optim.tolerance > 0
-    assert fast.optim.iterations <= paper.optim.iterations
+    assert fast.optim.iterations <= paper.optim.iterations and fast.candidates_per_grasp == 3
     # the other fields stay the config's
     custom = replace(PipelineConfig(), field_points=1000).for_preset(PAPER)
     assert custom.field_points == 1000 and custom.diffusion_steps is None
@@ -66,11 +66,11 @@ def test_bad_settings_are_input_errors(pipe, mug_cloud, kwargs, match):
 
 def test_guidance_per_call_changes_the_sampled_grasps(pipe, mug_cloud):
     run = dict(seed=0, opt_mode="none")
-    plain = pipe.synthesize(mug_cloud, PROMPT, 3, **run)
-    same = pipe.synthesize(mug_cloud, PROMPT, 3, guidance=1.0, **run)
-    guided = pipe.synthesize(mug_cloud, PROMPT, 3, guidance=2.5, **run)
-    np.testing.assert_array_equal(plain.transl, same.transl)
-    assert not np.allclose(plain.transl, guided.transl)
+    default = pipe.synthesize(mug_cloud, PROMPT, 3, **run)  # the checkpoint's own guidance
+    same = pipe.synthesize(mug_cloud, PROMPT, 3, guidance=pipe.generator.cfg.guidance, **run)
+    other = pipe.synthesize(mug_cloud, PROMPT, 3, guidance=pipe.generator.cfg.guidance + 1.0, **run)
+    np.testing.assert_array_equal(default.transl, same.transl)
+    assert not np.allclose(default.transl, other.transl)
 
 
 def test_devices_are_checked_up_front():
