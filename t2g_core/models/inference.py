@@ -111,7 +111,7 @@ def generate_grasps(
     w = model.cfg.guidance if model.kind == "diffusion" and guidance is None else guidance
     if model.kind == "diffusion" and w != 1.0:
         # one point-cloud encoding for both prompts: the user's and the part-free one
-        both = model.encode(pts, text_encoder.encode([prompt, NULL_PROMPT]).to(device), normals=nrm,
+        both = model.encode(pts, text_encoder.encode_each([prompt, NULL_PROMPT]).to(device), normals=nrm,
                             cloud_index=torch.zeros(2, dtype=torch.long, device=device))
         g = sampler.sample(model, both[:1], num, generator=generator, steps=steps, eta=eta, guidance=w,
                            null_cond=both[1:])

@@ -71,6 +71,15 @@ class TextEncoder:
         for i in range(0, len(unique), batch_size):
             self.encode(unique[i : i + batch_size])
 
+    def encode_each(self, prompts: list[str]) -> TextBatch:
+        """``encode``, with every prompt not yet cached encoded on its own call. Callers that share the
+        cache with another thread (the pipeline's segmenter thread encodes the same words) then fill
+        it the same way whichever thread comes first: with one batched call, processes differed in
+        the last float bits from run to run (NOTES.md, risks)."""
+        for p in prompts:
+            self.encode([p])
+        return self.encode(prompts)
+
     def encode(self, prompts: list[str]) -> TextBatch:
         """Encode prompts (each a non-empty string); padded to the longest one."""
         if isinstance(prompts, str) or not prompts:

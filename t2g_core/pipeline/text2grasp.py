@@ -111,7 +111,11 @@ class Text2Grasp:
             k: tuple(v) for k, v in (self.meta.get("vocabulary") or {}).items()}
         self._skin = VertexSubset(hand, spread_vertex_ids(hand, config.opt_vertices)).to(device)
         self._lock = threading.Lock()
-        self._side = ThreadPoolExecutor(max_workers=1, thread_name_prefix="t2g-part-field") \
+        # torch's thread count is per thread (OpenMP): the side thread sets its own once, or its
+        # stages would run on all cores, and on a loaded machine round differently from run to run.
+        threads = {} if config.num_threads is None else {"initializer": torch.set_num_threads,
+                                                         "initargs": (config.num_threads,)}
+        self._side = ThreadPoolExecutor(max_workers=1, thread_name_prefix="t2g-part-field", **threads) \
             if config.parallel_stages else None
 
     @classmethod
