@@ -5,6 +5,7 @@ from dataclasses import asdict, dataclass, replace
 
 from t2g_core.errors import InputError
 from t2g_core.eval.rows import ROWS
+from t2g_core.models.diffusion.sampler import check_guidance
 
 
 @dataclass(frozen=True)
@@ -45,8 +46,8 @@ class EvalPreset:
             value = getattr(self, name)
             if value is not None and value < (0 if name == "opt_iterations" else 1):
                 raise InputError(f"{name} must be positive (or unset), got {value}")
-        if self.guidance is not None and not 0.0 <= self.guidance < 100.0:
-            raise InputError(f"guidance must be from 0 to 100 (1 = none), got {self.guidance}")
+        if self.guidance is not None:
+            check_guidance(self.guidance)
         if self.grasps_per_object < 1 or self.input_points < 100 or self.picture_objects < 0:
             raise InputError("grasps_per_object must be >= 1, input_points >= 100 and picture_objects >= 0")
 

@@ -108,18 +108,15 @@ def generate_grasps(
         pts = pts @ turn
         nrm = None if nrm is None else nrm @ turn
     generator = None if seed is None else torch.Generator(device=device).manual_seed(int(seed))
-    w = model.cfg.guidance if model.kind == "diffusion" and guidance is None else guidance
-    if model.kind == "diffusion" and w != 1.0:
-        # one point-cloud encoding for both prompts: the user's and the part-free one
-        both = model.encode(pts, text_encoder.encode_each([prompt, NULL_PROMPT]).to(device), normals=nrm,
-                            cloud_index=torch.zeros(2, dtype=torch.long, device=device))
-        g = sampler.sample(model, both[:1], num, generator=generator, steps=steps, eta=eta, guidance=w,
-                           null_cond=both[1:])
-    elif model.kind == "diffusion":
-        cond = model.encode(pts, text_encoder.encode([prompt]).to(device), normals=nrm)
-        g = sampler.sample(model, cond, num, generator=generator, steps=steps, eta=eta)
+    w = (model.cfg.guidance if guidance is None else guidance) if model.kind == "diffusion" else 1.0
+    # guided: one point-cloud encoding for both prompts, the user's and the part-free one
+    prompts = [prompt] if w == 1.0 else [prompt, NULL_PROMPT]
+    index = None if w == 1.0 else torch.zeros(2, dtype=torch.long, device=device)
+    cond = model.encode(pts, text_encoder.encode_each(prompts).to(device), normals=nrm, cloud_index=index)
+    if model.kind == "diffusion":
+        g = sampler.sample(model, cond[:1], num, generator=generator, steps=steps, eta=eta, guidance=w,
+                           null_cond=cond[1:] if w != 1.0 else None)
     else:
-        cond = model.encode(pts, text_encoder.encode([prompt]).to(device), normals=nrm)
         g = model.sample(cond, num, generator=generator)
     g = g.double().cpu().numpy()
     if canonical:

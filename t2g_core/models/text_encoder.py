@@ -76,8 +76,9 @@ class TextEncoder:
         cache with another thread (the pipeline's segmenter thread encodes the same words) then fill
         it the same way whichever thread comes first: with one batched call, processes differed in
         the last float bits from run to run (NOTES.md, risks)."""
-        for p in prompts:
-            self.encode([p])
+        if len(prompts) > 1:
+            for p in prompts:
+                self.encode([p])
         return self.encode(prompts)
 
     def encode(self, prompts: list[str]) -> TextBatch:

@@ -55,11 +55,11 @@ def sample(
     schedule = sampling_schedule(model.cfg.schedule, steps, eta)
     check_guidance(guidance)
     index = condition_index(cond, num)
-    if index is None:
-        index = torch.arange(num, device=cond.device)
     if guidance != 1.0:
         if null_cond is None or null_cond.shape != cond.shape:
             raise ValueError("guidance != 1 needs null_cond shaped like cond")
+        if index is None:
+            index = torch.arange(num, device=cond.device)
         cond, index = torch.cat([cond, null_cond]), torch.cat([index, index + len(cond)])
     denoise = prepare_denoiser(model, cond, schedule.timesteps, index)
     g = torch.randn(num, GRASP_DIM, generator=generator, device=cond.device, dtype=cond.dtype)
@@ -74,7 +74,7 @@ def sample(
 
 
 def check_guidance(guidance: float) -> None:
-    """InputError unless ``guidance`` is a finite number >= 0 (1 = no guidance)."""
+    """InputError unless ``guidance`` is a number from 0 to 100 (1 = no guidance)."""
     if isinstance(guidance, bool) or not isinstance(guidance, (int, float, np.floating)) \
             or not 0.0 <= float(guidance) < 100.0:
         raise InputError(f"guidance must be a number from 0 to 100 (1 = none), got {guidance!r}")
