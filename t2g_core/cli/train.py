@@ -9,7 +9,7 @@ from pathlib import Path
 
 from t2g_core.cli.output import write_json
 from t2g_core.data.view_options import DEPTH_CAMERA, ViewOptions
-from t2g_core.training.options import train_defaults
+from t2g_core.training.options import LR_SCHEDULES, train_defaults
 
 VIEW = ViewOptions()  # the view defaults live in ViewOptions; the flags show them
 TRAIN = train_defaults()  # and the job's in TrainOptions
@@ -27,6 +27,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--epochs", type=int, default=TRAIN["epochs"])
     p.add_argument("--batch-size", type=int, default=TRAIN["batch_size"], help="grasps per step (segnet: clouds per step)")
     p.add_argument("--lr", type=float, default=TRAIN["lr"])
+    p.add_argument("--lr-schedule", default=TRAIN["lr_schedule"], choices=LR_SCHEDULES,
+                   help=f"constant, or cosine decay per step from --lr to --min-lr (default {TRAIN['lr_schedule']})")
+    p.add_argument("--min-lr", type=float, default=TRAIN["min_lr"], help="the cosine schedule's final learning rate")
+    p.add_argument("--ema", type=float, default=TRAIN["ema"],
+                   help="decay of a moving average of the weights that validation and model.pt use, "
+                   "e.g. 0.999 (default 0: off)")
     p.add_argument("--device", default="cpu", help="cpu or cuda")
     p.add_argument("--resume", action="store_true", help="continue from OUT/last.pt")
     p.add_argument("--init", type=Path, default=None,
@@ -87,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
     artefacts.update({k: getattr(args, k) for k in DEPTH_CAMERA if getattr(args, k) is not None})
     opts = TrainOptions(
         kind=args.kind, data=args.data, out=args.out, epochs=args.epochs, batch_size=args.batch_size,
-        lr=args.lr, device=args.device, resume=args.resume, init=args.init, seed=args.seed, workers=args.workers,
+        lr=args.lr, lr_schedule=args.lr_schedule, min_lr=args.min_lr, ema=args.ema, device=args.device, resume=args.resume, init=args.init, seed=args.seed, workers=args.workers,
         view=ViewOptions(rotate=args.rotate, partial_prob=args.partial_prob, text_style=args.text_style,
                          personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool, **artefacts),
         grasps_per_cloud=args.grasps_per_cloud, joint_loss_weight=args.joint_loss_weight,

@@ -21,6 +21,9 @@ class TrainOptions:
     shipped TextGraspDiff's settings and apply to diffusion only (the other kinds ignore them).
     init: a model checkpoint (``model.pt``) to start from, config and weights
     (fine-tuning, e.g. with other view options); ``resume`` continues a run instead.
+    lr_schedule: ``constant`` or ``cosine`` (per step from ``lr`` down to ``min_lr`` at the last
+    step). ema: the decay of an exponential moving average of the weights (0 = off, e.g. 0.999);
+    with it, validation and ``model.pt`` use the averaged weights.
     """
 
     kind: str
@@ -29,6 +32,9 @@ class TrainOptions:
     epochs: int = 20
     batch_size: int = 64
     lr: float = 1e-4
+    lr_schedule: str = "constant"
+    min_lr: float = 0.0
+    ema: float = 0.0
     device: str = "cpu"
     resume: bool = False
     init: Path | None = None
@@ -43,6 +49,9 @@ class TrainOptions:
     overrides: tuple[str, ...] = ()
     checkpoint_every: int = 1
     show_progress: bool = True
+
+
+LR_SCHEDULES = ("constant", "cosine")
 
 
 def train_defaults() -> dict:

@@ -7,7 +7,8 @@ on CUDA; ``batch_size`` is per process). Rank 0 writes into ``out``:
 - ``last.pt``: resumable state (model, optimizer, epoch, RNG of every rank,
   log), written atomically after every ``checkpoint_every`` epochs;
 - ``model.pt``: weights + meta (``t2g_core.models.checkpoint``) of the epoch
-  with the best validation metric (the last epoch without a val split);
+  with the best validation metric (the last epoch without a val split); with
+  ``ema`` > 0 the moving average of the weights, which validation also uses;
 - ``log.json``: per epoch train loss, validation metrics, seconds, step time.
 
 The frozen text encoder runs once per distinct prompt, all of them before the
@@ -29,6 +30,7 @@ from pathlib import Path
 
 import torch
 from torch.nn.parallel import DistributedDataParallel
+from torch.optim.swa_utils import AveragedModel, get_ema_multi_avg_fn
 from torch.utils.data import DataLoader, DistributedSampler, RandomSampler, SequentialSampler
 from tqdm.auto import tqdm
 
@@ -45,7 +47,7 @@ from t2g_core.models.grasp_codec import GraspNormalizer
 from t2g_core.models.text_encoder import load_text_encoder
 from t2g_core.training import distributed
 from t2g_core.training.memo_dataset import MemoDataset
-from t2g_core.training.options import TrainOptions
+from t2g_core.training.options import LR_SCHEDULES, TrainOptions
 from t2g_core.training.objectives import OBJECTIVES, prepare_grasps, prepare_parts
 from t2g_core.training.prompts import training_prompts
 
@@ -63,6 +65,15 @@ def _rng_state(device: torch.device) -> dict:
     return state
 
 
+def learning_rate(opts: TrainOptions, step: int, total_steps: int) -> float:
+    """The learning rate of optimiser step ``step`` (0-based) of ``total_steps``: a function of the step alone,
+    so a resumed run follows the same schedule."""
+    if opts.lr_schedule == "constant" or total_steps <= 1:
+        return opts.lr
+    progress = min(step / (total_steps - 1), 1.0)
+    return opts.min_lr + 0.5 * (opts.lr - opts.min_lr) * (1.0 + math.cos(math.pi * progress))
+
+
 def _set_rng_state(state: dict, device: torch.device) -> None:
     torch.set_rng_state(state["torch"])
     if device.type == "cuda" and "cuda" in state:
@@ -75,6 +86,10 @@ class Trainer:
             raise InputError(f"unknown model kind {opts.kind!r}; choose one of {', '.join(MODEL_KINDS)}")
         if opts.epochs < 1 or opts.batch_size < 1 or opts.lr <= 0:
             raise InputError("epochs and batch size must be >= 1 and the learning rate > 0")
+        if opts.lr_schedule not in LR_SCHEDULES:
+            raise InputError(f"unknown --lr-schedule {opts.lr_schedule!r}; choose one of {', '.join(LR_SCHEDULES)}")
+        if not 0 <= opts.min_lr <= opts.lr or not 0 <= opts.ema < 1:
+            raise InputError("--min-lr takes a value in [0, --lr] and --ema a decay in [0, 1) (0: off)")
         self.opts, self.ctx = opts, ctx
         self.out = Path(opts.out)
         self.grasps = opts.kind != "segnet"
@@ -111,24 +126,28 @@ class Trainer:
         if init is not None:
             self.model.load_state_dict(init["state_dict"])  # its normaliser too: the weights expect it
         self.model.to(ctx.device)
-        objective = self._objective()
+        objective = self._objective(self.model)
         self.objective = DistributedDataParallel(objective) if ctx.distributed else objective
+        # Every rank holds the same averaged weights: DDP makes the steps equal.
+        self.ema = AveragedModel(self.model, multi_avg_fn=get_ema_multi_avg_fn(opts.ema), use_buffers=True) \
+            if opts.ema > 0 else None
+        self.val_objective = self._objective(self.ema.module) if self.ema is not None else objective
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=opts.lr)
         self.log: list[dict] = []
         self.best: float | None = None
         self.start_epoch = 0
 
-    def _objective(self):
+    def _objective(self, model):
         weight = self.joint_loss_weight
         if weight == 0:
-            return OBJECTIVES[self.opts.kind](self.model)
+            return OBJECTIVES[self.opts.kind](model)
         hands = self.train_split.hand_names()
         if len(hands) != 1:
             raise InputError(f"--joint-loss-weight needs grasps of one hand; {self.opts.data} has {hands}")
         hand = load_hand(hands[0])
         # the 21 joints come from the full model whatever the subset; the fingertip subset is the cheapest
         joints = VertexSubset(hand, spread_vertex_ids(hand, num=0)).to(self.ctx.device)
-        return OBJECTIVES["diffusion"](self.model, joints, weight)
+        return OBJECTIVES["diffusion"](model, joints, weight)
 
     def _init_checkpoint(self) -> dict | None:
         if self.opts.init is None:
@@ -189,6 +208,7 @@ class Trainer:
             "grasps_per_cloud": self.opts.grasps_per_cloud,
             "joint_loss_weight": self.joint_loss_weight,
             "text_dropout": self.text_dropout,
+            "lr": self.opts.lr, "lr_schedule": self.opts.lr_schedule, "min_lr": self.opts.min_lr, "ema": self.opts.ema,
         }
         if self.grasps:
             norm = self.model.normalizer
@@ -202,9 +222,11 @@ class Trainer:
         self.out.mkdir(parents=True, exist_ok=True)
         meta = self._meta(epoch, metrics)
         if improved:
-            save_checkpoint(self.out / "model.pt", self.model, meta)
+            save_checkpoint(self.out / "model.pt", self.model if self.ema is None else self.ema.module, meta)
         if (epoch + 1) % self.opts.checkpoint_every == 0 or epoch + 1 == self.opts.epochs:
             extra = {"optimizer": self.optimizer.state_dict(), "rng": rng, "log": self.log, "best": self.best}
+            if self.ema is not None:
+                extra["ema"] = self.ema.state_dict()
             save_checkpoint(self.out / "last.pt", self.model, meta, extra=extra)
         _atomic_json({"kind": self.opts.kind, "epochs": self.log}, self.out / "log.json")
 
@@ -219,6 +241,10 @@ class Trainer:
             raise InputError(f"{path} holds a {ckpt['kind']} model, not {self.opts.kind}")
         self.model.load_state_dict(ckpt["state_dict"])
         self.optimizer.load_state_dict(ckpt["optimizer"])
+        if self.ema is not None:
+            if "ema" not in ckpt:
+                raise InputError(f"{path} was trained without --ema; resume it without --ema")
+            self.ema.load_state_dict(ckpt["ema"])
         self.log, self.best = list(ckpt["log"]), ckpt["best"]
         self.start_epoch = int(ckpt["meta"]["epoch"]) + 1
         if len(ckpt["rng"]) == self.ctx.world_size:
@@ -234,24 +260,30 @@ class Trainer:
             disable=not (self.ctx.is_main and self.opts.show_progress),
         )
         total, steps, step_time = 0.0, 0, 0.0
-        for raw in bar:
+        first_step, total_steps = epoch * len(loader), self.opts.epochs * len(loader)
+        for i, raw in enumerate(bar):
             t0 = time.perf_counter()
             batch = self._prepare(raw, train=True)
             loss, stats = self.objective(batch)
             self.optimizer.zero_grad(set_to_none=True)
             loss.backward()
+            for group in self.optimizer.param_groups:
+                group["lr"] = learning_rate(self.opts, first_step + i, total_steps)
             self.optimizer.step()
+            if self.ema is not None:
+                self.ema.update_parameters(self.model)
             step_time += time.perf_counter() - t0
             total, steps = total + stats["loss"], steps + 1
             bar.set_postfix(loss=f"{total / steps:.4f}")
         loss_sum, n, t_sum = distributed.sum_across(self.ctx, [total, steps, step_time])
-        return {"train_loss": loss_sum / max(n, 1), "steps": int(n), "step_s": t_sum / max(n, 1)}
+        return {"train_loss": loss_sum / max(n, 1), "steps": int(n), "step_s": t_sum / max(n, 1),
+                "lr": learning_rate(self.opts, first_step, total_steps)}
 
     @torch.no_grad()
     def _validate(self) -> dict:
         if self.val_set is None:
             return {}
-        objective = self.objective.module if self.ctx.distributed else self.objective
+        objective = self.val_objective
         objective.eval()
         loss_sum, iou_sum, n_batches, n_items = 0.0, 0.0, 0, 0
         for i, raw in enumerate(self._loader(self.val_set, 0, shuffle=False)):
@@ -287,7 +319,7 @@ class Trainer:
             if not math.isfinite(row["train_loss"]):
                 raise RuntimeError(f"training diverged at epoch {epoch} (loss {row['train_loss']}); lower --lr")
             val = self._validate()
-            row.update(val, seconds=time.perf_counter() - t0, lr=self.opts.lr)
+            row.update(val, seconds=time.perf_counter() - t0)
             self.log.append(row)
             self._save(epoch, val, self._improved(val))
             if self.ctx.is_main and self.opts.show_progress:

@@ -7,7 +7,7 @@ import torch
 from t2g_core.data.dataset import ViewOptions
 from t2g_core.errors import InputError
 from t2g_core.models.checkpoint import load_checkpoint
-from t2g_core.training.trainer import TrainOptions, train
+from t2g_core.training.trainer import TrainOptions, learning_rate, train
 
 
 def options(kind, data, out, overrides, **kw):
@@ -60,6 +60,45 @@ def test_resume_continues_exactly_where_it_stopped(tiny_data, model_overrides, t
     for k, v in a["state_dict"].items():
         assert torch.allclose(v, b["state_dict"][k], atol=1e-6), k
     assert b["meta"]["epoch"] == 1 and "optimizer" in b and len(b["rng"]) == 1
+
+
+def test_cosine_schedule_runs_from_lr_to_min_lr_by_step(tmp_path):
+    opts = TrainOptions(kind="diffusion", data=tmp_path, out=tmp_path, lr=1e-3, lr_schedule="cosine", min_lr=1e-5)
+    rates = [learning_rate(opts, step, 11) for step in range(11)]
+    assert rates[0] == pytest.approx(1e-3) and rates[-1] == pytest.approx(1e-5)
+    assert rates[5] == pytest.approx((1e-3 + 1e-5) / 2)
+    assert all(a > b for a, b in zip(rates, rates[1:]))
+    assert learning_rate(TrainOptions(kind="vae", data=tmp_path, out=tmp_path, lr=2e-4), 7, 11) == 2e-4
+
+
+def test_ema_weights_are_validated_saved_and_resumed_exactly(tiny_data, model_overrides, tmp_path):
+    cosine = train(options("diffusion", tiny_data, tmp_path / "cosine", model_overrides, epochs=2,
+                           lr_schedule="cosine", min_lr=1e-4))
+    assert cosine["epochs"][0]["lr"] == pytest.approx(3e-3) and cosine["epochs"][1]["lr"] < 3e-3
+    # (the schedule spans the run's epochs, so the split run below keeps the lr constant)
+    kw = dict(epochs=2, ema=0.9)
+    full = train(options("diffusion", tiny_data, tmp_path / "full", model_overrides, **kw))
+    split = tmp_path / "split"
+    train(options("diffusion", tiny_data, split, model_overrides, **{**kw, "epochs": 1}))
+    # model.pt holds the averaged weights (the first epoch is always the best so far), not the raw ones
+    best, first = torch.load(split / "model.pt", weights_only=True), torch.load(split / "last.pt", weights_only=True)
+    weights = [k for k in best["state_dict"] if k.endswith("weight")]
+    for k in weights:
+        torch.testing.assert_close(best["state_dict"][k], first["ema"]["module." + k], atol=0, rtol=0, msg=k)
+    assert any(not torch.equal(best["state_dict"][k], first["state_dict"][k]) for k in weights)
+    resumed = train(options("diffusion", tiny_data, split, model_overrides, **kw, resume=True))
+    assert resumed["epochs"][1]["val_loss"] == pytest.approx(full["epochs"][1]["val_loss"], rel=1e-6)
+    last, again = torch.load(tmp_path / "full" / "last.pt", weights_only=True), torch.load(split / "last.pt", weights_only=True)
+    for k, v in last["ema"].items():
+        torch.testing.assert_close(again["ema"][k], v, atol=1e-6, rtol=0, msg=k)
+    assert last["meta"]["ema"] == 0.9
+    plain = tmp_path / "plain"
+    train(options("diffusion", tiny_data, plain, model_overrides, epochs=1))
+    with pytest.raises(InputError, match="without --ema"):
+        train(options("diffusion", tiny_data, plain, model_overrides, **kw, resume=True))
+    for bad in ({"ema": 1.0}, {"lr_schedule": "step"}, {"min_lr": 1.0}):
+        with pytest.raises(InputError, match="ema|lr-schedule|min-lr"):
+            train(options("diffusion", tiny_data, tmp_path / "bad", model_overrides, epochs=1, **bad))
 
 
 def test_init_starts_from_a_checkpoint_with_its_config_and_weights(tiny_data, model_overrides, tmp_path):
