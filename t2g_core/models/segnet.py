@@ -15,7 +15,11 @@ seed in three never left it); this multiplicative head leaves it in 20-45.
 
 With ``canonical_frame`` the network sees each cloud in its principal-axis
 frame (``t2g_core.models.canonical``); labels are per point, so nothing needs
-turning back.
+turning back. The frame's axis signs follow the cloud's third moment, which
+is close to zero for near-symmetric shapes (a bottle, a flashlight), so a
+view may arrive with its ends swapped. ``axis_flips`` trains with every axis
+sign drawn at random, so that the network tells the parts apart by their
+local shape rather than by which end of the frame they lie at.
 """
 from __future__ import annotations
 
@@ -35,6 +39,7 @@ class TextSegNetConfig:
     condition: ConditionConfig = field(default_factory=ConditionConfig)
     head_width: int = 64
     canonical_frame: bool = False  # new models: True (checkpoint.default_config)
+    axis_flips: bool = False  # in training: random signs of the canonical axes
 
 
 class TextSegNet(nn.Module):
@@ -54,6 +59,9 @@ class TextSegNet(nn.Module):
         """points: (B, N, 3) m, centred; one prompt per cloud -> logits (B, N, 2) (elsewhere, named part)."""
         if self.cfg.canonical_frame:
             axes = principal_axes(points)
+            if self.training and self.cfg.axis_flips:
+                signs = torch.randint(0, 2, (axes.shape[0], 1, 3), device=axes.device).to(axes.dtype) * 2 - 1
+                axes = axes * signs
             points = points @ axes
             normals = None if normals is None else normals @ axes
         fused, levels = self.condition(points, text, normals=normals)

@@ -42,6 +42,24 @@ def test_segnet_outputs_two_logits_per_point(tiny_model, random_text):
     assert out.shape == (3, 64, 2)
 
 
+def test_segnet_axis_flips_draw_frame_signs_in_training_only(tiny_model, random_text):
+    m = tiny_model("segnet")
+    m.cfg.axis_flips = True
+    pts, text = torch.randn(4, 64, 3) * 0.05 * torch.tensor([3.0, 1.5, 1.0]), random_text(4)
+    m.eval()
+    with torch.no_grad():
+        a, b = m(pts, text), m(pts, text)
+        torch.testing.assert_close(a, b, rtol=0, atol=0)  # evaluation keeps the frame's own signs
+        m.train()
+        torch.manual_seed(3)
+        trained = [m(pts, text) for _ in range(4)]
+    # some of the 4 x 4 clouds were seen in another frame, and their logits changed with it
+    assert any(not torch.allclose(t, a, atol=1e-5) for t in trained)
+    m.cfg.axis_flips = False
+    with torch.no_grad():
+        torch.testing.assert_close(m(pts, text), a, rtol=0, atol=1e-6)  # off: training mode sees the same frame
+
+
 def test_fusions_respect_the_text_padding_mask(tiny_model):
     torch.manual_seed(0)
     pts, tokens = torch.randn(1, 4, 16), torch.randn(1, 6, 16)

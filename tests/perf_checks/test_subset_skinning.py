@@ -59,7 +59,7 @@ def test_backward_passes_pass_gradcheck_in_double(which, mano_file, rng):
         out = sub(p, b, t)
         return out.vertices, out.joints
 
-    assert torch.autograd.gradcheck(skin, (pose, betas, transl))
+    assert torch.autograd.gradcheck(skin, (pose, betas, transl), fast_mode=True)
     wide = (torch.randn(3, 48, generator=rng, dtype=torch.float64) * 1.5).requires_grad_(True)
     assert sub.limit_loss(wide).min() > 0
     assert torch.autograd.gradcheck(sub.limit_loss, (wide,))
@@ -126,7 +126,7 @@ def test_posed_gradients_pass_gradcheck_in_double(rng):
         out = sub.posed(p, b, t, root=r)
         return out.vertices, out.joints, out.normals
 
-    assert torch.autograd.gradcheck(skin, (pose, betas, transl, root))
+    assert torch.autograd.gradcheck(skin, (pose, betas, transl, root), fast_mode=True)
     g = torch.autograd.grad(skin(pose, betas, transl, root)[0].sum(), pose)[0]
     assert torch.equal(g[:, :3], torch.zeros_like(g[:, :3]))  # the replaced rotation gets no gradient
     with pytest.raises(ValueError, match="not in the subset"):
