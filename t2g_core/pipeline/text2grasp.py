@@ -45,6 +45,7 @@ from t2g_core.pipeline.checkpoints import checkpoint_path
 from t2g_core.pipeline.device import check_device
 from t2g_core.pipeline.presets import FAST, SettingsPreset, get_preset
 from t2g_core.pipeline.scoring import score_grasps
+from t2g_core.text.part_meaning import PartMeaning
 from t2g_core.text.prompt_parse import parse_prompt
 
 
@@ -110,6 +111,7 @@ class Text2Grasp:
         self.vocabulary: dict[str, tuple[str, ...]] = {
             k: tuple(v) for k, v in (self.meta.get("vocabulary") or {}).items()}
         self._skin = VertexSubset(hand, spread_vertex_ids(hand, config.opt_vertices)).to(device)
+        self._meaning = PartMeaning(self._sentence_embeddings)
         self._lock = threading.Lock()
         # torch's thread count is per thread (OpenMP): the side thread sets its own once, or its
         # stages would run on all cores, and on a loaded machine round differently from run to run.
@@ -265,12 +267,33 @@ class Text2Grasp:
         use = self.config.canonical_prompts if canonical is None else bool(canonical)
         return template_prompt(category, part) if use and category is not None else prompt
 
+    def _sentence_embeddings(self, sentences: list[str]) -> np.ndarray:
+        """(n, D) unit-length sentence embeddings of the frozen text encoder."""
+        pooled = self.text_encoder.encode_each(sentences).pooled
+        return torch.nn.functional.normalize(pooled, dim=-1).numpy()
+
+    def read_prompt(self, prompt: str, *, category: str | None = None) -> tuple[str | None, str]:
+        """(category key or None, part key) that ``prompt`` asks for, as ``synthesize`` reads it.
+
+        The words first (``text.prompt_parse``; ``category`` is the hint when the prompt names no
+        object); when none names a part of a known object, the part is read by meaning
+        (``text.part_meaning``: "hold the mug where the coffee is" is the mug's body); an unknown
+        object's part is never guessed. Raises InputError, saying what to name, when no part is read.
+        """
+        cat, part, _ = self._parse(prompt, category)
+        return cat, part
+
     def _parse(self, prompt, category_hint) -> tuple[str | None, str, tuple[str, ...]]:
+        """``read_prompt``, and the category's parts (the named part alone for an unknown object)."""
         if not isinstance(prompt, str):
             raise InputError(f"prompt must be a string, got {type(prompt).__name__}")
         if category_hint is not None and category_hint not in CATEGORY_BY_KEY:
             raise InputError(f"unknown category {category_hint!r}; known: {', '.join(CATEGORY_BY_KEY)}")
         parsed = parse_prompt(prompt, category_hint=category_hint)
+        if parsed.part is None and parsed.category is not None:
+            meant = self._meaning.match(parsed.text, parsed.category)
+            if meant is not None:
+                return parsed.category, meant.part, CATEGORY_BY_KEY[parsed.category].parts
         if parsed.part is None and parsed.category is not None:
             cat = CATEGORY_BY_KEY[parsed.category]
             raise InputError(f"the prompt {prompt[:80]!r} names no part of a {cat.display}; its parts are: "

@@ -1,5 +1,5 @@
-"""t2g-grasp-node in its own process with the real pipeline; one process serves the whole module
-in any test order (the SIGINT test stops a node of its own).
+"""t2g-grasp-node in its own process with the real pipeline; one process serves the module in any
+test order (the SIGINT test stops it, and a test after it, if any, starts another).
 
 The node subscribes clouds reliable here (``cloud_qos:=reliable``), so that
 no cloud is lost (a 10M-point cloud never arrives best effort); every cloud
@@ -60,20 +60,42 @@ def _node_graph(ros, tmp: Path):
         g.close()
 
 
-@pytest.fixture(scope="module")
-def _served(ros, tmp_path_factory):
-    with _node_graph(ros, tmp_path_factory.mktemp("grasp_node")) as pair:
-        yield pair
+class _Served:
+    """The module's node and probe, started on first use; ``discard`` after a test has stopped the node."""
+
+    def __init__(self, ros, tmp_path_factory):
+        self.ros, self.tmp = ros, tmp_path_factory
+        self.stack: contextlib.ExitStack | None = None
+        self.pair = None
+
+    def get(self):
+        if self.stack is None:
+            stack = contextlib.ExitStack()
+            self.pair = stack.enter_context(_node_graph(self.ros, self.tmp.mktemp("grasp_node")))
+            self.stack = stack
+        return self.pair
+
+    def discard(self) -> None:
+        if self.stack is not None:
+            stack, self.stack, self.pair = self.stack, None, None
+            stack.close()
 
 
 @pytest.fixture(scope="module")
-def graph(_served):
-    return _served[0]
+def served(ros, tmp_path_factory):
+    node = _Served(ros, tmp_path_factory)
+    yield node
+    node.discard()
 
 
-@pytest.fixture(scope="module")
-def probe(_served):
-    return _served[1]
+@pytest.fixture
+def graph(served):
+    return served.get()[0]
+
+
+@pytest.fixture
+def probe(served):
+    return served.get()[1]
 
 
 def _cloud(points, frame_id: str = "cam_optical", fields: list[PointField] | None = None):
@@ -284,9 +306,12 @@ def test_serves_on_after_its_inference_process_is_killed(graph, probe, object_po
     assert restarted != child and pid_alive(restarted)  # the log names the new process
 
 
-def test_sigint_during_a_request_stops_the_node_and_its_inference_process(ros, tmp_path, object_points, pid_alive):
-    with _node_graph(ros, tmp_path) as (graph, probe):  # its own node: stopping it ends the test
+def test_sigint_during_a_request_stops_the_node_and_its_inference_process(served, object_points, pid_alive):
+    graph, probe = served.get()
+    try:
         _sigint_during_a_request(graph, probe, object_points, pid_alive)
+    finally:
+        served.discard()  # stopped: a later test starts a new node
 
 
 def _sigint_during_a_request(graph, probe, object_points, pid_alive) -> None:
