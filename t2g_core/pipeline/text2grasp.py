@@ -134,13 +134,14 @@ class Text2Grasp:
         device = check_device(device)
         if preset is not None:
             config = config.for_preset(preset)
+        # the hand first: a wrong MANO path is reported before the slow text encoder loads
+        hand_model = load_hand(hand, mano_path=mano_path, device=device)
         gen, meta = load_checkpoint(checkpoint_path(generator, checkpoint_dir), device)
         seg, _ = load_checkpoint(checkpoint_path("segnet", checkpoint_dir), device)
         gen.eval()
         seg.eval()
         text = load_text_encoder(gen.cfg.condition.text_encoder, device=device)
-        return cls(load_hand(hand, mano_path=mano_path, device=device), gen, seg, text, config,
-                   device=device, meta=meta)
+        return cls(hand_model, gen, seg, text, config, device=device, meta=meta)
 
     # ------------------------------------------------------------------ public
     def synthesize(self, points, prompt: str, num_grasps: int = 20, seed: int | None = None, *,

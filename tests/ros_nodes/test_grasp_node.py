@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import itertools
+import json
 import math
 import os
 import re
@@ -17,6 +18,7 @@ import signal
 import time
 from pathlib import Path
 
+import jsonschema
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -37,6 +39,8 @@ TIMING = {"max_cloud_age_s": 2.0, "cloud_wait_timeout_s": 10.0}
 NUM = 2  # num_grasps of the node (ros.FAST)
 _stamps = itertools.count(100)
 PROMPT = "grasp the handle of the mug"
+SCHEMA = jsonschema.Draft202012Validator(
+    json.loads((Path(__file__).parents[2] / "docs" / "result.schema.json").read_text()))
 
 
 @contextlib.contextmanager
@@ -191,6 +195,32 @@ def _assert_failed(probe, res: dict, pattern: str) -> None:
     assert re.search(pattern, res["error"]), res["error"]
     _, status = probe.status_of(res["request_id"])
     assert status.level == DiagnosticStatus.ERROR and _values(status)["error"] == res["error"]
+
+
+def _reject_constant(name: str):
+    raise AssertionError(f"grasps/result holds {name}, which is not JSON")
+
+
+def _schema_checked(probe, prompt: str, cloud=None) -> dict:
+    """The raw grasps/result text of one request, parsed strictly (no NaN or Infinity) and checked
+    against docs/result.schema.json (JSON Schema draft 2020-12)."""
+    n = probe.count("/grasps/result")
+    if cloud is not None:
+        probe.send_cloud(cloud)
+    probe.pubs["grasp_prompt"].publish(String(data=prompt))
+    result = json.loads(probe.wait("/grasps/result", n + 1, timeout=120)[n].data, parse_constant=_reject_constant)
+    errors = sorted(SCHEMA.iter_errors(result), key=lambda e: list(e.path))
+    assert not errors, "\n".join(f"{list(e.path)}: {e.message}" for e in errors)
+    return result
+
+
+def test_good_and_failed_results_match_the_schema(probe, object_points):
+    res = _schema_checked(probe, PROMPT, _cloud(object_points["mug"], frame_id="camera_depth_optical_frame"))
+    assert res["ok"] is True and len(res["grasps"]) == NUM and res["frame_id"] == "camera_depth_optical_frame"
+    assert [g["rank"] for g in res["grasps"]] == list(range(NUM))
+    for prompt in ("   ", "\x00\x01"):
+        res = _schema_checked(probe, prompt)
+        assert res["ok"] is False and res["error"] and res["grasps"] == []
 
 
 def test_still_serving_after_bad_input(graph, probe, object_points):
