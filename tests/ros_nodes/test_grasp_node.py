@@ -64,30 +64,9 @@ def _node_graph(ros, tmp: Path):
         g.close()
 
 
-class _Served:
-    """The module's node and probe, started on first use; ``discard`` after a test has stopped the node."""
-
-    def __init__(self, ros, tmp_path_factory):
-        self.ros, self.tmp = ros, tmp_path_factory
-        self.stack: contextlib.ExitStack | None = None
-        self.pair = None
-
-    def get(self):
-        if self.stack is None:
-            stack = contextlib.ExitStack()
-            self.pair = stack.enter_context(_node_graph(self.ros, self.tmp.mktemp("grasp_node")))
-            self.stack = stack
-        return self.pair
-
-    def discard(self) -> None:
-        if self.stack is not None:
-            stack, self.stack, self.pair = self.stack, None, None
-            stack.close()
-
-
 @pytest.fixture(scope="module")
 def served(ros, tmp_path_factory):
-    node = _Served(ros, tmp_path_factory)
+    node = ros.Served(lambda: _node_graph(ros, tmp_path_factory.mktemp("grasp_node")))
     yield node
     node.discard()
 

@@ -90,28 +90,42 @@ def _start_llm(ros, g, chat_server: str) -> None:
     g.wait_for_log("llm", "ready")
 
 
-@pytest.fixture(scope="module")
-def graph(ros, tmp_path_factory, chat_server):
-    g = ros.Graph(tmp_path_factory.mktemp("task_node"))
+@contextmanager
+def _task_graph(ros, tmp, chat_server):
+    """The task node in /llm, t2g-launch, and a probe matched to all three nodes."""
+    g = ros.Graph(tmp)
     try:
         _start_llm(ros, g, chat_server)
         _start_launch(ros, g)
-        yield g
+        p = ros.Probe(g.domain_id, namespaces=("/", "/llm/"))
+        try:
+            p.wait_matched(("object_cloud", "/task", "/llm/task"),
+                           ("/grasp_prompt", "/task/answer", "/task/status", "/grasps/result",
+                            "/llm/grasp_prompt", "/llm/task/answer", "/llm/task/status"),
+                           ("/t2g_task_node", "/t2g_grasp_node", "/llm/t2g_task_node"))
+            yield g, p
+        finally:
+            p.close()
     finally:
         g.close()
 
 
 @pytest.fixture(scope="module")
-def probe(ros, graph):
-    p = ros.Probe(graph.domain_id, namespaces=("/", "/llm/"))
-    try:
-        p.wait_matched(("object_cloud", "/task", "/llm/task"),
-                       ("/grasp_prompt", "/task/answer", "/task/status", "/grasps/result",
-                        "/llm/grasp_prompt", "/llm/task/answer", "/llm/task/status"),
-                      ("/t2g_task_node", "/t2g_grasp_node", "/llm/t2g_task_node"))
-        yield p
-    finally:
-        p.close()
+def served(ros, tmp_path_factory, chat_server):
+    """One graph for the module; the signal tests stop it, and a test after them starts another."""
+    graph = ros.Served(lambda: _task_graph(ros, tmp_path_factory.mktemp("task_node"), chat_server))
+    yield graph
+    graph.discard()
+
+
+@pytest.fixture
+def graph(served):
+    return served.get()[0]
+
+
+@pytest.fixture
+def probe(served):
+    return served.get()[1]
 
 
 @contextmanager
@@ -229,16 +243,12 @@ def test_a_dead_endpoint_degrades_to_offline_with_a_warning(probe, chat_server):
     assert status.level == DiagnosticStatus.WARN
 
 
-@pytest.mark.parametrize("name,sig", [("llm", signal.SIGINT), ("launch", signal.SIGTERM)])
-def test_signals_stop_the_nodes_cleanly(ros, tmp_path, chat_server, name, sig):
-    g = ros.Graph(tmp_path)  # processes of its own: the module's keep serving, in any test order
+def test_signals_stop_the_nodes_cleanly(served):
+    g = served.get()[0]
     try:
-        if name == "llm":
-            _start_llm(ros, g, chat_server)
-        else:
-            _start_launch(ros, g)
-        code = g.stop(name, sig)
-        assert code == 0, f"{name} exited {code} after signal {sig}:\n{g.log(name)[-3000:]}"
-        assert "Traceback" not in g.log(name)
+        for name, sig in (("llm", signal.SIGINT), ("launch", signal.SIGTERM)):
+            code = g.stop(name, sig)
+            assert code == 0, f"{name} exited {code} after signal {sig}:\n{g.log(name)[-3000:]}"
+            assert "Traceback" not in g.log(name)
     finally:
-        g.close()
+        served.discard()  # stopped: a later test starts the graph again
