@@ -291,6 +291,18 @@ class Served:
             stack.close()
 
 
+@pytest.fixture
+def graph(served):
+    """The shared Graph, for a module whose ``served`` fixture yields a ``Served`` of (graph, probe)."""
+    return served.get()[0]
+
+
+@pytest.fixture
+def probe(served):
+    """The shared Probe of such a module."""
+    return served.get()[1]
+
+
 @pytest.fixture(scope="session")
 def ros() -> types.SimpleNamespace:
     """The helpers of this file, for test modules (conftest is not importable under importlib mode)."""

@@ -71,16 +71,6 @@ def served(ros, tmp_path_factory):
     node.discard()
 
 
-@pytest.fixture
-def graph(served):
-    return served.get()[0]
-
-
-@pytest.fixture
-def probe(served):
-    return served.get()[1]
-
-
 def _cloud(points, frame_id: str = "cam_optical", fields: list[PointField] | None = None):
     """A cloud with a stamp of its own (sec counts up, nanosec 5); x, y, z FLOAT32 unless ``fields``."""
     header = Header(frame_id=frame_id)

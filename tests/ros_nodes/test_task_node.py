@@ -118,16 +118,6 @@ def served(ros, tmp_path_factory, chat_server):
     graph.discard()
 
 
-@pytest.fixture
-def graph(served):
-    return served.get()[0]
-
-
-@pytest.fixture
-def probe(served):
-    return served.get()[1]
-
-
 @contextmanager
 def camera(probe, points, hz: float = 10.0):
     """Publish the cloud best effort at ``hz`` like a depth camera, while the block runs."""
