@@ -269,8 +269,9 @@ class Text2Grasp:
         return template_prompt(category, part) if use and category is not None else prompt
 
     def _sentence_embeddings(self, sentences: list[str]) -> np.ndarray:
-        """(n, D) unit-length sentence embeddings of the frozen text encoder."""
-        pooled = self.text_encoder.encode_each(sentences).pooled
+        """(n, D) unit-length sentence embeddings of the frozen text encoder (one batched call: the
+        part descriptions come in a fixed batch, so every process encodes them alike)."""
+        pooled = self.text_encoder.encode(sentences).pooled
         return torch.nn.functional.normalize(pooled, dim=-1).numpy()
 
     def read_prompt(self, prompt: str, *, category: str | None = None) -> tuple[str | None, str]:
