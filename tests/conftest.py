@@ -1,6 +1,7 @@
 """Fixtures shared by several test areas."""
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 from pathlib import Path
@@ -69,3 +70,32 @@ def _pid_alive(pid: int) -> bool:
 def pid_alive():
     """``pid_alive(pid) -> bool``, for tests that check child processes are gone."""
     return _pid_alive
+
+
+class Served:
+    """What a module's tests share (e.g. node processes and a probe), started by ``start`` (a context
+    manager factory) on first use; a test that stops it calls ``discard``, and the next use starts it
+    again, so the module passes in any test order."""
+
+    def __init__(self, start):
+        self._start = start
+        self._stack: contextlib.ExitStack | None = None
+        self._value = None
+
+    def get(self):
+        if self._stack is None:
+            stack = contextlib.ExitStack()
+            self._value = stack.enter_context(self._start())
+            self._stack = stack
+        return self._value
+
+    def discard(self) -> None:
+        if self._stack is not None:
+            stack, self._stack, self._value = self._stack, None, None
+            stack.close()
+
+
+@pytest.fixture(scope="session")
+def restartable():
+    """``Served``: what a module's tests share, restarted after a test that stops it."""
+    return Served

@@ -18,9 +18,16 @@ PROMPT = "grasp the handle of the mug"
 
 
 @pytest.fixture(scope="module")
-def remote():
-    with Text2GraspProcess() as proc:
-        yield proc
+def served(restartable):
+    """One child process for the module; the closing test ends it, and a later test starts another."""
+    process = restartable(Text2GraspProcess)
+    yield process
+    process.discard()
+
+
+@pytest.fixture
+def remote(served):
+    return served.get()
 
 
 def test_same_grasps_as_in_process(remote, pipe, mug_cloud):
@@ -68,10 +75,13 @@ def test_a_bad_setup_raises_input_error_from_the_child(tmp_path, monkeypatch):
         Text2GraspProcess(ProcessSpec(hand="mano", mano_path=str(tmp_path / "missing" / "MANO_RIGHT.pkl")))
 
 
-def test_closed_process_refuses_calls(mug_cloud, pid_alive):
-    proc = Text2GraspProcess()
-    pid = proc.pid
-    proc.close()
-    assert proc.pid is None and not pid_alive(pid)
-    with pytest.raises(InferenceProcessError, match="closed"):
-        proc.synthesize(mug_cloud, PROMPT, 2)
+def test_closed_process_refuses_calls(served, mug_cloud, pid_alive):
+    proc = served.get()
+    try:
+        pid = proc.pid
+        proc.close()
+        assert proc.pid is None and not pid_alive(pid)
+        with pytest.raises(InferenceProcessError, match="closed"):
+            proc.synthesize(mug_cloud, PROMPT, 2)
+    finally:
+        served.discard()

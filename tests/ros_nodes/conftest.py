@@ -5,7 +5,6 @@ Every wait is bounded; every process is killed in the end.
 """
 from __future__ import annotations
 
-import contextlib
 import json
 import os
 import random
@@ -268,29 +267,6 @@ class Probe:
         rclpy.try_shutdown(context=self.context)
 
 
-class Served:
-    """What a module's tests share (e.g. node processes and a probe), started by ``start`` (a context
-    manager factory) on first use; a test that stops it calls ``discard``, and the next use starts it
-    again, so the module passes in any test order."""
-
-    def __init__(self, start):
-        self._start = start
-        self._stack: contextlib.ExitStack | None = None
-        self._value = None
-
-    def get(self):
-        if self._stack is None:
-            stack = contextlib.ExitStack()
-            self._value = stack.enter_context(self._start())
-            self._stack = stack
-        return self._value
-
-    def discard(self) -> None:
-        if self._stack is not None:
-            stack, self._stack, self._value = self._stack, None, None
-            stack.close()
-
-
 @pytest.fixture
 def graph(served):
     """The shared Graph, for a module whose ``served`` fixture yields a ``Served`` of (graph, probe)."""
@@ -304,9 +280,9 @@ def probe(served):
 
 
 @pytest.fixture(scope="session")
-def ros() -> types.SimpleNamespace:
+def ros(restartable) -> types.SimpleNamespace:
     """The helpers of this file, for test modules (conftest is not importable under importlib mode)."""
-    return types.SimpleNamespace(Graph=Graph, Probe=Probe, Served=Served, FAST=FAST, module_cmd=module_cmd,
+    return types.SimpleNamespace(Graph=Graph, Probe=Probe, Served=restartable, FAST=FAST, module_cmd=module_cmd,
                                  param_args=param_args)
 
 
