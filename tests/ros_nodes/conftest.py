@@ -121,6 +121,8 @@ class Probe:
         "grasps/joint_states": (JointState, LATCHED),
         "grasps/poses": (PoseArray, LATCHED),
         "grasps/markers": (MarkerArray, LATCHED),
+        "grasps/gripper_poses": (PoseArray, LATCHED),
+        "grasps/gripper_markers": (MarkerArray, LATCHED),
         "grasps/status": (DiagnosticArray, RELIABLE),
         "grasp_prompt": (String, RELIABLE),
         "task/answer": (String, LATCHED),

@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 from sensor_msgs.msg import PointField
+from scipy.spatial.transform import Rotation
 from std_msgs.msg import Header, String
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -274,6 +275,54 @@ REFUSED = [  # (name, value, reason pattern)
     ("hand", "mano", r"read-only"),
     ("seed", "seven", r"(?i)type"),
 ]
+
+
+POSES, MARKERS = "/grasps/gripper_poses", "/grasps/gripper_markers"
+# Enough optimisation for the hands to touch the handle, so that some gripper grasps are valid.
+GRIPPER_SETTINGS = {"num_grasps": 6, "diffusion_steps": 10, "opt_iterations": 60}
+
+
+@pytest.mark.parametrize("frame_id", ["cam_optical", "wrist_camera"])
+def test_gripper_topics_follow_the_cloud_and_the_ranking(ros, probe, object_points, frame_id):
+    """grasps/gripper_poses and grasps/gripper_markers: the cloud's frame and stamp, only valid gripper
+    grasps, in the result's rank order."""
+    assert all(r.successful for r in probe.set_params(NODE, GRIPPER_SETTINGS))
+    try:
+        before = {t: probe.count(t) for t in (POSES, MARKERS)}
+        cloud = _cloud(object_points["mug"], frame_id=frame_id)
+        res = probe.ask(PROMPT, cloud=cloud, timeout=120)
+        assert res["ok"] is True, res["error"]
+        poses = probe.wait(POSES, before[POSES] + 1)[-1]
+        markers = from_cdr(probe.wait(MARKERS, before[MARKERS] + 1)[-1], MarkerArray)  # the probe takes them raw
+        stamp = (cloud.header.stamp.sec, cloud.header.stamp.nanosec)
+        for header in (poses.header, *[m.header for m in markers.markers]):
+            assert (header.frame_id, header.stamp.sec, header.stamp.nanosec) == (frame_id, *stamp)
+
+        grippers = [g["gripper"] for g in res["grasps"]]
+        valid_ranks = [g["rank"] for g, grip in zip(res["grasps"], grippers) if grip["valid"]]
+        assert valid_ranks, f"no valid gripper grasp among {[grip['status'] for grip in grippers]}"
+        assert valid_ranks == sorted(valid_ranks)
+        # the PoseArray: the valid gripper grasps of the result, best ranked first
+        assert len(poses.poses) == len(valid_ranks)
+        for pose, rank in zip(poses.poses, valid_ranks):
+            want = grippers[rank]["pose"]
+            np.testing.assert_allclose([pose.position.x, pose.position.y, pose.position.z], want["position"], atol=1e-9)
+            got = Rotation.from_quat([pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w])
+            assert (got.inv() * Rotation.from_quat(want["orientation_xyzw"])).magnitude() < 1e-6
+            # the gripper closes near the cloud: its centre within 3 cm of some point
+            assert np.linalg.norm(object_points["mug"] - want["position"], axis=1).min() < 0.03
+        # the markers: a DELETEALL, then two fingers and a palm per valid grasp, ids 3 * rank + k
+        assert markers.markers[0].action == Marker.DELETEALL
+        boxes = markers.markers[1:]
+        assert [m.id for m in boxes] == [3 * r + k for r in valid_ranks for k in range(3)]
+        assert all(m.type == Marker.CUBE and m.ns == "gripper" for m in boxes)
+        for r, (left, right, palm) in zip(valid_ranks, zip(boxes[0::3], boxes[1::3], boxes[2::3])):
+            ends = [[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in (left, right)]
+            gap = np.linalg.norm(np.subtract(ends[1], ends[0])) - left.scale.x
+            assert gap == pytest.approx(grippers[r]["width"], abs=1e-6)
+            assert palm.scale.x > left.scale.x
+    finally:
+        probe.set_params(NODE, {k: ros.FAST[k] for k in GRIPPER_SETTINGS})
 
 
 @pytest.mark.parametrize("name,value,pattern", REFUSED, ids=[f"{n}={v!r}" for n, v, _ in REFUSED])
