@@ -1,7 +1,8 @@
 """Record live topics into a rosbag2 bag (mcap or sqlite3) that ``ros2 bag`` reads.
 
 Messages are stored as the raw CDR bytes DDS delivered (no deserialisation),
-stamped with the receive time (ns, the node's clock). Each topic is subscribed
+stamped with the time the middleware received them (ns, system clock; the node's
+clock where the middleware gives none). Each topic is subscribed
 once it appears in the graph, with the type the graph reports and a QoS that
 hears all its publishers; their offered QoS profiles are stored in the bag's
 metadata, as ``ros2 bag record`` stores them.
@@ -97,10 +98,13 @@ class _Recorder:
         )
         self.counts[topic], self.types[topic] = 0, msgtype
 
-        def on_message(raw: bytes) -> None:
+        def on_message(raw: bytes, info: dict) -> None:
             if self.full:
                 return
-            self.writer.write(connection, self.node.get_clock().now().nanoseconds, raw)
+            # The middleware's receive time, as ros2 bag stamps: a callback that runs late (a busy
+            # executor, a descheduled process) then does not squeeze the stream's timing together.
+            stamp = int(info.get("received_timestamp") or 0) or self.node.get_clock().now().nanoseconds
+            self.writer.write(connection, stamp, raw)
             self.counts[topic] += 1
             self.total += 1
             self.progress.update(1)
