@@ -103,7 +103,7 @@ class _Recorder:
                 return
             # The middleware's receive time, as ros2 bag stamps: a callback that runs late (a busy
             # executor, a descheduled process) then does not squeeze the stream's timing together.
-            stamp = int(info.get("received_timestamp") or 0) or self.node.get_clock().now().nanoseconds
+            stamp = info.get("received_timestamp") or self.node.get_clock().now().nanoseconds
             self.writer.write(connection, stamp, raw)
             self.counts[topic] += 1
             self.total += 1

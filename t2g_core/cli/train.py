@@ -93,7 +93,8 @@ def run(args: argparse.Namespace) -> int:
     artefacts.update({k: getattr(args, k) for k in DEPTH_CAMERA if getattr(args, k) is not None})
     opts = TrainOptions(
         kind=args.kind, data=args.data, out=args.out, epochs=args.epochs, batch_size=args.batch_size,
-        lr=args.lr, lr_schedule=args.lr_schedule, min_lr=args.min_lr, ema=args.ema, device=args.device, resume=args.resume, init=args.init, seed=args.seed, workers=args.workers,
+        lr=args.lr, lr_schedule=args.lr_schedule, min_lr=args.min_lr, ema=args.ema, device=args.device,
+        resume=args.resume, init=args.init, seed=args.seed, workers=args.workers,
         view=ViewOptions(rotate=args.rotate, partial_prob=args.partial_prob, text_style=args.text_style,
                          personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool, **artefacts),
         grasps_per_cloud=args.grasps_per_cloud, joint_loss_weight=args.joint_loss_weight,

@@ -293,11 +293,10 @@ class Text2Grasp:
             raise InputError(f"unknown category {category_hint!r}; known: {', '.join(CATEGORY_BY_KEY)}")
         parsed = parse_prompt(prompt, category_hint=category_hint)
         if parsed.part is None and parsed.category is not None:
-            meant = self._meaning.match(parsed.text, parsed.category)
-            if meant is not None:
-                return parsed.category, meant.part, CATEGORY_BY_KEY[parsed.category].parts
-        if parsed.part is None and parsed.category is not None:
             cat = CATEGORY_BY_KEY[parsed.category]
+            meant = self._meaning.match(parsed.text, cat.key)
+            if meant is not None:
+                return cat.key, meant.part, cat.parts
             raise InputError(f"the prompt {prompt[:80]!r} names no part of a {cat.display}; its parts are: "
                              f"{', '.join(PART_DISPLAY[p] for p in cat.parts)}")
         if parsed.part is None:

@@ -126,28 +126,33 @@ class Trainer:
         if init is not None:
             self.model.load_state_dict(init["state_dict"])  # its normaliser too: the weights expect it
         self.model.to(ctx.device)
-        objective = self._objective(self.model)
+        joints = self._joint_subset()
+        objective = self._objective(self.model, joints)
         self.objective = DistributedDataParallel(objective) if ctx.distributed else objective
         # Every rank holds the same averaged weights: DDP makes the steps equal.
         self.ema = AveragedModel(self.model, multi_avg_fn=get_ema_multi_avg_fn(opts.ema), use_buffers=True) \
             if opts.ema > 0 else None
-        self.val_objective = self._objective(self.ema.module) if self.ema is not None else objective
+        self.val_objective = objective if self.ema is None else self._objective(self.ema.module, joints)
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=opts.lr)
         self.log: list[dict] = []
         self.best: float | None = None
         self.start_epoch = 0
 
-    def _objective(self, model):
-        weight = self.joint_loss_weight
-        if weight == 0:
-            return OBJECTIVES[self.opts.kind](model)
+    def _joint_subset(self) -> VertexSubset | None:
+        """The hand that poses the joint term's 21 joints (None without the term)."""
+        if self.joint_loss_weight == 0:
+            return None
         hands = self.train_split.hand_names()
         if len(hands) != 1:
             raise InputError(f"--joint-loss-weight needs grasps of one hand; {self.opts.data} has {hands}")
         hand = load_hand(hands[0])
         # the 21 joints come from the full model whatever the subset; the fingertip subset is the cheapest
-        joints = VertexSubset(hand, spread_vertex_ids(hand, num=0)).to(self.ctx.device)
-        return OBJECTIVES["diffusion"](model, joints, weight)
+        return VertexSubset(hand, spread_vertex_ids(hand, num=0)).to(self.ctx.device)
+
+    def _objective(self, model, joints: VertexSubset | None):
+        if joints is None:
+            return OBJECTIVES[self.opts.kind](model)
+        return OBJECTIVES["diffusion"](model, joints, self.joint_loss_weight)
 
     def _init_checkpoint(self) -> dict | None:
         if self.opts.init is None:
