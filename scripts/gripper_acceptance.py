@@ -1,6 +1,7 @@
-"""Gripper grasps on a built dataset's test split: per part prompt, the share of returned hand grasps
+"""Gripper grasps on a built dataset's split (test by default): per part prompt, the share of returned hand grasps
 that give a valid gripper grasp closing on the named part, and the share of those that hold the
-object in the gripper simulation. Prints a markdown table per category and part; --json writes it.
+object in the gripper simulation. Prints a markdown table per category and part (summed over the
+split's objects); --json writes the per-object rows. Tune on ``--split val``; measure test once.
 
     python scripts/gripper_acceptance.py --data data_cache/tiny --grasps 10 [--json out.json]
 
@@ -61,12 +62,17 @@ def main() -> int:
                 print(f"{obj.obj_id} {name}: {valid.sum()}/{len(res)} valid on part, {held.sum()} held "
                       f"({', '.join(str(s) for s in grip.status)})", flush=True)
     print()
-    print("| category | part | grasps | valid on part (%) | held of those (%) | object mass (kg) |")
-    print("|---|---|---:|---:|---:|---:|")
+    groups: dict[tuple[str, str], list[dict]] = defaultdict(list)
     for r in rows:
-        v = 100.0 * r["valid_on_part"] / r["grasps"]
-        h = 100.0 * r["held"] / r["valid_on_part"] if r["valid_on_part"] else float("nan")
-        print(f"| {r['category']} | {r['part']} | {r['grasps']} | {v:.0f} | {h:.0f} | {r['mass_kg']} |")
+        groups[(r["category"], r["part"])].append(r)
+    print("| category | part | objects | grasps | valid on part (%) | held of those (%) | mass (kg) |")
+    print("|---|---|---:|---:|---:|---:|---|")
+    for (category, part), rs in groups.items():
+        n, v, h = (sum(r[k] for r in rs) for k in ("grasps", "valid_on_part", "held"))
+        masses = [r["mass_kg"] for r in rs]
+        held = f"{100.0 * h / v:.0f}" if v else "-"
+        print(f"| {category} | {part} | {len(rs)} | {n} | {100.0 * v / n:.0f} | {held} | "
+              f"{min(masses):g}-{max(masses):g} |")
     total = {k: sum(r[k] for r in rows) for k in ("grasps", "valid_on_part", "held")}
     print(f"\nall: {total['valid_on_part']}/{total['grasps']} valid on part, {total['held']} held; statuses "
           f"{dict(statuses)}; {time.perf_counter() - start:.0f} s")

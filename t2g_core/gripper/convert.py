@@ -11,8 +11,9 @@ palm centre (wrist and the four knuckles) towards the centre, made
 orthogonal to x (a grasp without the thumb opposes the fingers to the palm).
 The jaws then close on the piece of the cloud the hand holds along that axis
 (``jaw_span``): the centre moves to its middle and the width is its extent
-plus a margin, at least the contact distance plus the margin. See
-``t2g_core.gripper`` for the pose convention.
+plus a margin, at least the contact distance plus the margin. Where no turn or
+tilt of that frame fits, the jaws take the part where it is thin near the
+hand's grasp (``antipodal``). See ``t2g_core.gripper`` for the pose convention.
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
+from t2g_core.gripper.antipodal import anchored_frames, exit_points, part_anchors
 from t2g_core.gripper.collision import collision_free_local
 from t2g_core.gripper.config import GripperConfig
 from t2g_core.gripper.frames import frames, to_grasp_frame
@@ -186,8 +188,10 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     tried in order; each one's origin moves along x to the middle of its ``jaw_span`` and its
     width is that span plus ``config.width_margin``. The first candidate that fits the gripper, whose centre's nearest
     cloud point lies on ``part`` and whose swept volume is free (``collision_free``, with
-    ``field``'s signed distance when given) is the grasp; when none is, the unturned candidate
-    is returned with the reason. Same order as the input.
+    ``field``'s signed distance when given) is the grasp. When none is, the frames closing along the
+    part's normal near the centre (``antipodal``: a mug's wall, a pan's rim) are tried the same way;
+    when none of those is either, the unturned candidate is returned with the reason. Same order
+    as the input.
     """
     pts = np.asarray(points, dtype=np.float64)
     labels = np.asarray(point_labels)
@@ -210,26 +214,19 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
             part_pts = pts[labels == target]
             centres[off] = part_pts[cKDTree(part_pts).query(centres[off], workers=-1)[1]]
         cand = candidate_frames(start_frames, config)                            # (M, K, 4, 4)
-        # the first candidate that works, tried a chunk at a time for the grasps still without one
-        found = np.zeros(len(idx), dtype=bool)
-        for start in range(0, cand.shape[1], CANDIDATE_CHUNK):
-            todo = np.flatnonzero(~found) if start else np.arange(len(idx))
-            if not len(todo):
-                break
-            chunk = cand[todo, start:start + CANDIDATE_CHUNK]
-            got_pose, got_width, got_code, got_part = _try_candidates(chunk, pairs[idx[todo]], pts, labels, target,
-                                                                      tree, field, config)
-            ok = got_code == 5
-            pick = np.where(ok.any(1), ok.argmax(1), 0)
-            rows = np.arange(len(todo))
-            if start == 0:  # the base frame's reason stands when nothing works
-                poses[idx], widths[idx] = got_pose[rows, pick], got_width[rows, pick]
-                code[idx], on_part[idx] = got_code[rows, pick], got_part[rows, pick]
-            hit = ok.any(1)
-            sel = idx[todo[hit]]
-            poses[sel], widths[sel] = got_pose[rows[hit], pick[hit]], got_width[rows[hit], pick[hit]]
-            code[sel], on_part[sel] = 5, got_part[rows[hit], pick[hit]]
-            found[todo[hit]] = True
+        cand_pairs = np.broadcast_to(pairs[idx][:, None], (*cand.shape[:2], 2, 3))
+        got = _first_working(cand, cand_pairs, pts, labels, target, tree, field, config)
+        poses[idx], widths[idx], code[idx], on_part[idx] = got[:4]
+        rest = np.flatnonzero(~got[4])
+        if len(rest):  # no frame of the hand's fits: the part where it is thin, near the hand's grasp
+            anchors, normals = part_anchors(pts[labels == target], pts, centres[rest])
+            exits = exit_points(anchors.reshape(-1, 3), normals.reshape(-1, 3), field,
+                                config.max_width).reshape(anchors.shape)
+            cand, cand_pairs = anchored_frames(anchors, exits, normals, start_frames[rest, :3, 2], pts.mean(0))
+            more = _first_working(cand, cand_pairs, pts, labels, target, tree, field, config)
+            sel = rest[more[4]]
+            poses[idx[sel]], widths[idx[sel]] = more[0][more[4]], more[1][more[4]]
+            code[idx[sel]], on_part[idx[sel]] = 5, more[3][more[4]]
     elif len(idx):
         code[idx] = 3  # the segmenter found no point of the named part
     status = np.asarray(STATUSES_BY_CODE, dtype=object)[code]
@@ -240,14 +237,40 @@ STATUSES_BY_CODE = ("no_contact", "no_contact", "too_wide", "off_part", "collisi
 CANDIDATE_CHUNK = 10  # candidate frames per grasp tried at once (memory: grasps x chunk x points)
 
 
+def _first_working(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels: np.ndarray, target: int,
+                   tree: cKDTree, field: ObjectField | None, config: GripperConfig):
+    """Per grasp, the first of its candidate frames (M, K, 4, 4) that works, tried a chunk at a time
+    for the grasps still without one; pairs (M, K, 2, 3): each candidate's contact pair. Returns
+    poses (M, 4, 4), widths (M,), codes (M,), on-part flags (M,) and found (M,); where nothing
+    works, the first candidate's outcome."""
+    m = len(cand)
+    poses, widths = np.full((m, 4, 4), np.nan), np.full(m, np.nan)
+    code, on_part, found = np.zeros(m, dtype=np.int64), np.zeros(m, dtype=bool), np.zeros(m, dtype=bool)
+    for start in range(0, cand.shape[1], CANDIDATE_CHUNK):
+        todo = np.flatnonzero(~found)
+        if not len(todo):
+            break
+        chunk = slice(start, start + CANDIDATE_CHUNK)
+        got_pose, got_width, got_code, got_part = _try_candidates(cand[todo, chunk], pairs[todo, chunk], pts,
+                                                                  labels, target, tree, field, config)
+        ok = got_code == 5
+        pick = np.where(ok.any(1), ok.argmax(1), 0)
+        rows = np.arange(len(todo))
+        take = ok.any(1) | (start == 0)  # the first candidate's reason stands when nothing works
+        sel = todo[take]
+        poses[sel], widths[sel] = got_pose[rows, pick][take], got_width[rows, pick][take]
+        code[sel], on_part[sel] = got_code[rows, pick][take], got_part[rows, pick][take]
+        found[todo] = ok.any(1)
+    return poses, widths, code, on_part, found
+
+
 def _try_candidates(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels: np.ndarray, target: int,
                     tree: cKDTree, field: ObjectField | None, config: GripperConfig):
-    """Candidate frames (M, C, 4, 4) of grasps whose contact pairs are (M, 2, 3): their frames with
-    the origin at the jaws' middle, widths (M, C) m, codes (M, C) (``STATUSES_BY_CODE``) and
-    on-part flags (M, C)."""
+    """Candidate frames (M, C, 4, 4) with contact pairs (M, C, 2, 3): their frames with the origin at
+    the jaws' middle, widths (M, C) m, codes (M, C) (``STATUSES_BY_CODE``) and on-part flags (M, C)."""
     m, c = cand.shape[:2]
     flat = cand.reshape(-1, 4, 4).copy()
-    rel = np.repeat(pairs, c, axis=0) - flat[:, None, :3, 3]
+    rel = pairs.reshape(-1, 2, 3) - flat[:, None, :3, 3]
     ends = (rel * flat[:, None, :3, 0]).sum(-1)                                  # (M*C, 2) along x
     local = to_grasp_frame(flat, pts, np.float32)  # mm-level: float32 will do
     lo, hi = _span(local, np.minimum(ends.min(1), 0.0), np.maximum(ends.max(1), 0.0))

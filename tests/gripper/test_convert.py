@@ -1,9 +1,10 @@
 """The hand-to-gripper converter: pose convention, width, the reasons a grasp is not valid."""
 import numpy as np
 import pytest
+import trimesh
 
 from t2g_core.errors import InputError
-from t2g_core.gripper import GripperConfig, gripper_from_contacts, gripper_grasps, hand_contacts, jaw_span
+from t2g_core.gripper import GripperConfig, collision_free, gripper_from_contacts, gripper_grasps, hand_contacts, jaw_span
 from t2g_core.optim import build_object_field
 
 from .conftest import box_cloud, pinch
@@ -86,12 +87,51 @@ def test_closing_point_off_the_named_part(box_points):
     assert grip.status.tolist() == ["off_part"] and not grip.on_part[0]
 
 
-def test_a_wall_behind_the_object_blocks_the_palm(box_points):
+def test_a_wall_behind_the_object_turns_the_approach_aside(box_points):
+    # the hand's palm comes from behind (-z), through a wall: the gripper comes in from a side instead
     wall = box_cloud((0.5, 0.5, 0.004), centre=(0.0, 0.0, -0.06))
     pts = np.concatenate([box_points, wall])
     verts, joints = pinch(THUMB, FINGERS, palm_z=-0.05)
     grip = _one(pts, verts, joints)
-    assert grip.status.tolist() == ["collision"]
+    assert grip.status.tolist() == ["ok"]
+    assert grip.poses[0, 2, 2] < 0.5  # the approach does not come up through the wall
+    assert collision_free(grip.poses, grip.widths, pts, build_object_field(pts))[0]
+
+
+def test_an_enclosed_object_collides_every_way(box_points):
+    shell = box_cloud((0.16, 0.16, 0.16), n=20000)  # a closed box around the object: no way in
+    verts, joints = pinch(THUMB, FINGERS, palm_z=-0.05)
+    grip = _one(np.concatenate([box_points, shell]), verts, joints)
+    assert grip.status.tolist() == ["collision"] and not grip.valid[0]
+
+
+def _tube(outer: float, wall: float, height: float, n: int = 6000) -> np.ndarray:
+    """Surface samples (n, 3) of an open tube along z (a mug's body without its bottom), m."""
+    tube = trimesh.creation.annulus(r_min=outer / 2 - wall, r_max=outer / 2, height=height, sections=64)
+    pts, _ = trimesh.sample.sample_surface_even(tube, n, seed=0)
+    return np.asarray(pts)
+
+
+def test_a_wrap_round_a_wide_tube_becomes_a_grasp_of_its_wall():
+    # the hand wraps a 9 cm tube (wider than the 8 cm opening); the jaws take its 4 mm wall instead
+    pts = _tube(0.09, 0.004, 0.10)
+    verts, joints = pinch([-0.046, 0, 0], {"index": [0.046, 0.006, 0], "middle": [0.046, -0.006, 0]}, palm_z=-0.14)
+    grip = _one(pts, verts, joints)
+    assert grip.status.tolist() == ["ok"], grip.status
+    assert grip.widths[0] == pytest.approx(0.004 + GripperConfig().width_margin, abs=0.003)
+    radius = np.linalg.norm(grip.poses[0, :2, 3])
+    assert radius == pytest.approx(0.043, abs=0.003)            # the centre lies in the wall
+    assert abs(abs(grip.poses[0, :2, 0] @ grip.poses[0, :2, 3]) / radius - 1) < 0.1  # closing across it
+
+
+def test_a_solid_part_is_taken_across_its_whole_thickness():
+    # a 12 cm solid cube face to face is too wide; its 5 cm thick side is what the jaws close on
+    pts = box_cloud((0.12, 0.05, 0.12), n=8000)
+    verts, joints = pinch([-0.061, 0, 0], {"index": [0.061, 0.006, 0], "middle": [0.061, -0.006, 0]}, palm_z=-0.14)
+    grip = _one(pts, verts, joints)
+    assert grip.status.tolist() == ["ok"], grip.status
+    assert grip.widths[0] == pytest.approx(0.05 + GripperConfig().width_margin, abs=0.004)
+    assert abs(grip.poses[0, 1, 0]) > 0.95                      # closing along y, the thin side
 
 
 def test_gripper_config_is_checked():
