@@ -61,7 +61,10 @@ def collision_free_local(local: np.ndarray, poses: np.ndarray, widths: np.ndarra
     free = np.ones(len(poses), dtype=bool)
     for b in range(boxes.shape[1]):  # three boxes, each tested over every grasp and point at once
         lo, hi = boxes[:, None, b, 0].astype(np.float32), boxes[:, None, b, 1].astype(np.float32)
-        free &= ~((local >= lo) & (local <= hi)).all(-1).any(-1)
+        inside = np.ones(local.shape[:2], dtype=bool)
+        for axis in (2, 0, 1):  # one coordinate at a time: several times faster than (G, N, 3) masks
+            inside &= (local[..., axis] >= lo[..., axis]) & (local[..., axis] <= hi[..., axis])
+        free &= ~inside.any(-1)
     if field is None or not free.any():
         return free
     samples = np.concatenate([_box_samples(boxes[:, 0], FINGER_SAMPLES), _box_samples(boxes[:, 1], FINGER_SAMPLES),
