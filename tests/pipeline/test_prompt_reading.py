@@ -39,8 +39,9 @@ def test_development_phrasings_are_read_right_and_parts_an_object_lacks_are_refu
         except InputError:
             continue
         right, wrong = right + (got == (category, part)), wrong + (got != (category, part))
-    # The words alone read 54.5 % of these right (85 of 156) and 5 wrong.
-    assert right >= 0.8 * len(cases) and wrong <= 5, (right, wrong, len(cases))
+    # The first vocabulary alone read 54.5 % of these right (85 of 156) and 5 wrong; with the
+    # meaning match 81.4 %, with the part words added since 91.7 % (143) and 4 wrong.
+    assert right >= 0.9 * len(cases) and wrong <= 4, (right, wrong, len(cases))
     for category, texts in DEV["no_part"].items():
         for text in texts:
             with pytest.raises(InputError, match="names no part"):

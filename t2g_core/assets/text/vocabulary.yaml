@@ -52,40 +52,40 @@ category_part_synonyms:
     body: [outside, rim]
     handle: [ear, loop]
   bottle:
-    body: [middle, label, bottom, main part]
-    neck: [top part, narrow part, mouth]
+    body: [middle, label, bottom, main part, wide part, widest part, lower part, bottom part]
+    neck: [top part, narrow part, mouth, thin part, skinny part, narrow section, shoulder]
     cap: [screw top, cork]
   knife:
-    blade: [tip, point, sharp part, sharp side, metal part, business end, steel]
+    blade: [tip, point, sharp part, sharp side, metal part, business end, steel, cutting part, pointy end, sharp edge]
     handle: [grip end, wooden part, butt, back end]
   scissors:
-    blades: [tips, points, sharp ends, metal part, pointy end]
+    blades: [tips, points, sharp ends, metal part, pointy end, cutting part, cutting edges]
     handles: [holes, finger grips, handle, grip]
   hammer:
-    head: [claw, metal end, metal part, heavy end, striking end]
-    handle: [wooden part, shaft, grip end]
+    head: [claw, metal end, metal part, heavy end, striking end, striking part, hitting end]
+    handle: [wooden part, shaft, grip end, long part, stick]
   frying_pan:
-    pan: [rim, round part, bottom, cooking part]
-    handle: [long handle]
+    pan: [rim, round part, bottom, cooking part, dish, cooking area]
+    handle: [long handle, stick, arm, long part]
   screwdriver:
-    shaft: [metal part, blade, tip end, business end]
+    shaft: [metal part, blade, tip end, business end, thin part, thin bit, metal rod]
     handle: [grip end, plastic part]
   pump_dispenser:
-    pump_head: [top, spout, plunger, button, pump nozzle]
-    body: [bottle, container, reservoir, lower part]
+    pump_head: [top, spout, plunger, button, pump nozzle, pusher]
+    body: [bottle, container, reservoir, lower part, tank, main part]
   wine_glass:
     bowl: [top, glass part, rim, round part]
-    stem: [thin part, narrow part, middle]
+    stem: [thin part, narrow part, middle, slender part, column]
     base: [bottom, foot, footing, plate]
   flashlight:
     head: [lens, bulb, light end, front, lamp end, beam end]
-    body: [handle, grip, tube, barrel, battery tube, shaft]
+    body: [handle, grip, tube, barrel, battery tube, shaft, long part]
   spatula:
-    head: [blade, flat part, paddle]
-    handle: [grip end, long part]
+    head: [blade, flat part, paddle, flat end, scraper]
+    handle: [grip end, long part, shaft, stick]
   ladle:
-    bowl: [scoop, cup, head, spoon part, deep part]
-    handle: [long handle, grip end]
+    bowl: [scoop, cup, head, spoon part, deep part, deep end, round end]
+    handle: [long handle, grip end, stick, long part]
 
 # A category named right after these words is where something goes, not what
 # the hand holds ("pour water into the glass").
