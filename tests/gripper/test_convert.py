@@ -5,6 +5,7 @@ import trimesh
 
 from t2g_core.errors import InputError
 from t2g_core.gripper import GripperConfig, collision_free, gripper_from_contacts, gripper_grasps, hand_contacts, jaw_span
+from t2g_core.gripper.antipodal import anchored_frames
 from t2g_core.optim import build_object_field
 
 from .conftest import box_cloud, pinch
@@ -139,3 +140,21 @@ def test_gripper_config_is_checked():
         GripperConfig(palm_offset=0.1)
     with pytest.raises(InputError, match="max_width"):
         GripperConfig(max_width=-0.01)
+
+
+def test_part_normal_frames_are_right_handed_and_close_along_the_normal():
+    rng = np.random.default_rng(0)
+    anchors = rng.normal(size=(2, 3, 3)) * 0.05
+    normals = rng.normal(size=(2, 3, 3))
+    normals /= np.linalg.norm(normals, axis=-1, keepdims=True)
+    poses, pairs = anchored_frames(anchors, anchors + 0.01 * normals, normals, np.array([[0, 0, 1.0]] * 2),
+                                   np.zeros(3))
+    assert poses.shape[:2] == pairs.shape[:2] == (2, 3 * 8)
+    rot = poses[..., :3, :3]
+    np.testing.assert_allclose(np.einsum("gkji,gkjl->gkil", rot, rot), np.broadcast_to(np.eye(3), rot.shape),
+                               atol=1e-9)
+    np.testing.assert_allclose(np.linalg.det(rot), 1.0, atol=1e-9)
+    # the first candidate of each grasp: its nearest anchor, closing along that anchor's normal
+    np.testing.assert_allclose(np.abs((rot[:, 0, :, 0] * normals[:, 0]).sum(-1)), 1.0, atol=1e-9)
+    np.testing.assert_allclose(poses[:, 0, :3, 3], anchors[:, 0], atol=1e-12)
+    np.testing.assert_allclose(pairs[:, 0], np.stack([anchors[:, 0], anchors[:, 0] + 0.01 * normals[:, 0]], 1))
