@@ -49,6 +49,9 @@ from t2g_core.text.part_meaning import PartMeaning
 from t2g_core.text.prompt_parse import parse_prompt
 
 
+MAX_POINT_RADIUS_M = 0.02
+
+
 @dataclass(frozen=True)
 class PipelineConfig:
     """Run-time options; ``synthesize`` keyword arguments override them per call. The sampler and
@@ -62,6 +65,10 @@ class PipelineConfig:
                                      lr_betas=OptimConfig.lr_betas * FAST.opt_lr_scale,
                                      lr_transl=OptimConfig.lr_transl * FAST.opt_lr_scale)
     field_points: int = 2048  # cloud points used for the fields, segment masks and scores
+    # m: the object field counts a sphere this big round each cloud point as the object, so the
+    # optimiser keeps the hand that far clear of the points. Larger: less penetration of the true
+    # surface, weaker holds (docs/INTERFACES.md has the measured trade-off).
+    field_point_radius: float = 0.002
     min_part_points: int = 20  # fewer points on the named part: "part not found" (unknown category)
     part_fallback_share: float = 0.1  # known category, part rated low everywhere: its top 10 % of points
     opt_vertices: int = 600  # hand vertices skinned during optimisation
@@ -84,6 +91,11 @@ class PipelineConfig:
     candidates_per_grasp: int = FAST.candidates_per_grasp
     # A parallel-jaw gripper grasp per hand grasp (GraspSet.gripper; t2g_core.gripper); None: none.
     gripper: GripperConfig | None = GripperConfig()
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.field_point_radius <= MAX_POINT_RADIUS_M:
+            raise InputError(f"field_point_radius must lie in [0, {MAX_POINT_RADIUS_M}] m, "
+                             f"got {self.field_point_radius!r}")
 
     def for_preset(self, preset: str | SettingsPreset) -> "PipelineConfig":
         """This config with the sampler and optimiser settings of ``preset`` ("fast", "paper"); the
@@ -258,7 +270,8 @@ class Text2Grasp:
             clock = _Clock(timings)
             labels, part_names = self._segment(sub, prompt, category, part, parts, seed)
             clock.lap("segment")
-            field = build_object_field(sub, labels == part_names.index(part), device=self.device)
+            field = build_object_field(sub, labels == part_names.index(part), device=self.device,
+                                       point_radius=self.config.field_point_radius)
             clock.lap("field")
         return labels, part_names, field
 

@@ -145,3 +145,23 @@ def test_segment_returns_a_mask_per_point(pipe, mug_cloud):
     seg = pipe.segment(mug_cloud, "grasp the handle of the mug")
     assert seg.probability.shape == (len(mug_cloud),) and seg.mask.dtype == bool
     assert seg.part == "handle"
+
+
+def test_a_larger_field_radius_keeps_the_hand_clearer_of_the_points(pipe, mug_cloud):
+    from dataclasses import replace
+
+    from scipy.spatial import cKDTree
+
+    from t2g_core.pipeline import PipelineConfig, Text2Grasp
+
+    def clearance(radius):
+        wide = Text2Grasp(pipe.hand, pipe.generator, pipe.segnet, pipe.text_encoder,
+                          replace(pipe.config, field_point_radius=radius, gripper=None))
+        res = wide.synthesize(mug_cloud, "grasp the body of the mug", num_grasps=6, seed=0, diffusion_steps=10,
+                              opt_iterations=60)
+        d, _ = cKDTree(res.points).query(res.vertices.reshape(-1, 3))
+        return np.mean(np.sort(d.reshape(len(res), -1), axis=1)[:, :20])  # each hand's 20 nearest vertices
+
+    assert clearance(0.006) > clearance(0.0) + 0.001
+    with pytest.raises(InputError, match="field_point_radius"):
+        PipelineConfig(field_point_radius=-0.001)
