@@ -45,6 +45,9 @@ class OptimConfig:
     w_limit: float = 1.0
     w_self: float = 100.0
     w_prior: float = 0.05  # keeps the pose near the network's proposal
+    # Force closure of the fingers in use (0: the paper's energy, without it): squared net wrench of
+    # unit inward normal forces at their tip centres, torque about their centroid per 5 cm.
+    w_closure: float = 0.0
     # A grasp stops when its energy fell by less than ``tolerance`` of itself over the last
     # ``window`` iterations (0: every grasp runs all ``iterations``, the paper's budget).
     tolerance: float = 0.0
@@ -64,7 +67,7 @@ class OptimConfig:
     def weights(self) -> dict[str, float]:
         """The weight of each energy term in the total (``energy``'s keys but max_depth)."""
         return {"contact": self.w_contact, "penetration": self.w_penetration, "limit": self.w_limit,
-                "self_collision": self.w_self, "prior": self.w_prior}
+                "self_collision": self.w_self, "prior": self.w_prior, "closure": self.w_closure}
 
 
 @dataclass
@@ -107,8 +110,29 @@ def energy(hand, pose, betas, transl, fingers, obj: ObjectField, cfg: OptimConfi
         "limit": hand.limit_loss(pose),
         "self_collision": hand.self_collision_loss(outp),
         "prior": (pose[:, 3:] - pose0[:, 3:]).square().sum(1),
+        "closure": (closure(outp.vertices, tips, use, obj) if cfg.w_closure > 0
+                    else torch.zeros_like(contact)),
         "max_depth": max_depth,
     }
+
+
+TORQUE_SCALE_M = 0.05
+NORMAL_STEP_M = 0.004  # central differences about one field cell wide: smooth normals
+
+
+def closure(vertices: torch.Tensor, tips: torch.Tensor, use: torch.Tensor, obj: ObjectField) -> torch.Tensor:
+    """(G,) squared net wrench of unit forces along the object's inward normal at the tip centres of
+    the fingers in use (use (G, 5)); vertices (G, V, 3) m. The normals are central differences of
+    the field's SDF, so the term is differentiable in the tip positions."""
+    pos = vertices[:, tips].mean(2)                                             # (G, 5, 3)
+    steps = torch.cat([torch.eye(3), -torch.eye(3)]).to(pos) * NORMAL_STEP_M    # (6, 3)
+    probe = obj.query(pos[..., None, :] + steps, channels=(SDF,))[..., 0]      # (G, 5, 6)
+    inward = -torch.nn.functional.normalize(probe[..., :3] - probe[..., 3:], dim=-1)
+    act = use[..., None]
+    centre = (act * pos).sum(1, keepdim=True) / act.sum(1, keepdim=True).clamp(min=1.0)
+    force = (act * inward).sum(1)
+    torque = (act * torch.cross(pos - centre, inward, dim=-1)).sum(1) / TORQUE_SCALE_M
+    return force.square().sum(-1) + torque.square().sum(-1)
 
 
 class _SurfaceTerms(torch.autograd.Function):

@@ -2,8 +2,9 @@
 
 ``paper`` is the paper's procedure: the DDPM sampler over all T = 100 steps
 and 200 contact-optimisation iterations for every grasp. ``fast`` samples the
-same trained model with a few deterministic DDIM steps and stops each grasp's
-optimisation once its energy no longer falls; its settings were chosen on
+same trained model with a few deterministic DDIM steps, stops each grasp's
+optimisation once its energy no longer falls and adds a force-closure term to
+the optimiser's energy (opposed contacts hold better); its settings were chosen on
 the validation split (docs/INTERFACES.md gives both presets' measured cost
 and quality). Both make ``candidates_per_grasp`` grasps per grasp returned
 and keep the best.
@@ -26,8 +27,10 @@ class SettingsPreset:
     ``opt_window`` iterations (0: the whole budget); opt_lr_scale: the
     optimiser's learning rates are the paper's times this (Adamax moves each
     parameter by about its rate per iteration, so a shorter budget needs
-    larger steps to travel as far); candidates_per_grasp: grasps made,
-    optimised and scored per grasp returned.
+    larger steps to travel as far); opt_closure: the weight of the
+    optimiser's force-closure term (``OptimConfig.w_closure``; 0: the paper's
+    energy, without it); candidates_per_grasp: grasps made, optimised and
+    scored per grasp returned.
     """
 
     name: str
@@ -37,6 +40,7 @@ class SettingsPreset:
     opt_tolerance: float
     opt_window: int
     opt_lr_scale: float
+    opt_closure: float
     candidates_per_grasp: int
 
     def to_json(self) -> dict:
@@ -44,9 +48,9 @@ class SettingsPreset:
 
 
 FAST = SettingsPreset("fast", diffusion_steps=10, eta=0.0, opt_iterations=100, opt_tolerance=0.01, opt_window=10,
-                      opt_lr_scale=2.0, candidates_per_grasp=3)
+                      opt_lr_scale=2.0, opt_closure=0.5, candidates_per_grasp=3)
 PAPER = SettingsPreset("paper", diffusion_steps=None, eta=1.0, opt_iterations=200, opt_tolerance=0.0,
-                       opt_window=10, opt_lr_scale=1.0, candidates_per_grasp=2)
+                       opt_window=10, opt_lr_scale=1.0, opt_closure=0.0, candidates_per_grasp=2)
 PRESETS: dict[str, SettingsPreset] = {p.name: p for p in (FAST, PAPER)}
 DEFAULT_PRESET = FAST.name
 

@@ -61,14 +61,15 @@ class PipelineConfig:
     eta: float = FAST.eta  # 0: deterministic DDIM, 1: DDPM (models.diffusion.sampler)
     guidance: float | None = None  # classifier-free guidance scale; None: the diffusion model's cfg.guidance
     optim: OptimConfig = OptimConfig(iterations=FAST.opt_iterations, tolerance=FAST.opt_tolerance,
-                                     window=FAST.opt_window, lr_pose=OptimConfig.lr_pose * FAST.opt_lr_scale,
+                                     window=FAST.opt_window, w_closure=FAST.opt_closure,
+                                     lr_pose=OptimConfig.lr_pose * FAST.opt_lr_scale,
                                      lr_betas=OptimConfig.lr_betas * FAST.opt_lr_scale,
                                      lr_transl=OptimConfig.lr_transl * FAST.opt_lr_scale)
     field_points: int = 2048  # cloud points used for the fields, segment masks and scores
     # m: the object field counts a sphere this big round each cloud point as the object, so the
     # optimiser keeps the hand that far clear of the points. Larger: less penetration of the true
     # surface, weaker holds (docs/INTERFACES.md has the measured trade-off).
-    field_point_radius: float = 0.002
+    field_point_radius: float = 0.0025
     min_part_points: int = 20  # fewer points on the named part: "part not found" (unknown category)
     part_fallback_share: float = 0.1  # known category, part rated low everywhere: its top 10 % of points
     opt_vertices: int = 600  # hand vertices skinned during optimisation
@@ -102,7 +103,7 @@ class PipelineConfig:
         learning rates become ``OptimConfig``'s defaults times the preset's ``opt_lr_scale``."""
         p, paper = get_preset(preset), OptimConfig()
         optim = replace(self.optim, iterations=p.opt_iterations, tolerance=p.opt_tolerance, window=p.opt_window,
-                        lr_pose=paper.lr_pose * p.opt_lr_scale, lr_betas=paper.lr_betas * p.opt_lr_scale,
+                        w_closure=p.opt_closure, lr_pose=paper.lr_pose * p.opt_lr_scale, lr_betas=paper.lr_betas * p.opt_lr_scale,
                         lr_transl=paper.lr_transl * p.opt_lr_scale)
         return replace(self, diffusion_steps=p.diffusion_steps, eta=p.eta, candidates_per_grasp=p.candidates_per_grasp,
                        optim=optim)

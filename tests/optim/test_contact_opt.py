@@ -68,3 +68,23 @@ def test_part_perception_prefers_the_named_part(setup):
         return torch.stack([vals[:, t, PART].min(1).values for t in list(skin.tip_vertex_ids.values())[:2]]).mean()
 
     assert part_dist(part) <= part_dist(plain) + 1e-4
+
+
+def test_closure_is_low_for_opposed_tips_and_high_for_tips_on_one_side():
+    from t2g_core.optim.contact_opt import closure
+
+    rng = np.random.default_rng(0)
+    u = rng.uniform(-1, 1, size=(6000, 3)) * 0.03  # a 6 cm cube's surface
+    axis = rng.integers(0, 3, 6000)
+    u[np.arange(6000), axis] = rng.choice([-1, 1], 6000) * 0.03
+    field = build_object_field(u, resolution=48)
+    tips = torch.arange(5).view(5, 1)
+    opposed = torch.tensor([[-0.03, 0, 0], [0.03, 0, 0], [0.3, 0.3, 0.3], [0.3, -0.3, 0.3], [-0.3, 0.3, 0.3]])
+    one_side = opposed.clone()
+    one_side[1] = torch.tensor([-0.03, 0.01, 0.0])
+    use = torch.tensor([[1.0, 1, 0, 0, 0]]).repeat(2, 1)
+    verts = torch.stack([opposed, one_side]).requires_grad_(True)
+    c = closure(verts, tips, use, field)
+    assert c[0] < 0.05 and c[1] > 1.0, c  # opposed unit forces cancel; two on one face add up
+    c.sum().backward()
+    assert torch.isfinite(verts.grad).all() and verts.grad[:, 2:].abs().max() == 0  # unused fingers: no pull
