@@ -27,26 +27,25 @@ APPROACH_STEP_DEG = 45.0  # approach directions about the closing axis
 THICKNESS_STEP_M = 0.002  # along the closing line, where the object's inside ends
 
 
-def part_anchors(part_points: np.ndarray, cloud: np.ndarray, centres: np.ndarray, count: int = ANCHORS
-                 ) -> tuple[np.ndarray, np.ndarray]:
+def part_anchors(part_points: np.ndarray, cloud_tree: cKDTree, centres: np.ndarray, nearest: np.ndarray,
+                 count: int = ANCHORS) -> tuple[np.ndarray, np.ndarray]:
     """Anchors (M, A, 3) m and their unit normals (M, A, 3) per grasp centre (M, 3): the part's point
-    nearest to the centre, then ``count`` points spread over the part (part_points (P, 3), farthest
-    point sampling) nearest first; A = 1 + min(count, P). Normals from the whole cloud (N, 3)."""
+    nearest to it (nearest (M, 3)), then ``count`` points spread over the part (part_points (P, 3),
+    farthest point sampling) nearest to the centre first; A = 1 + min(count, P). Normals from the
+    whole cloud (``cloud_tree``, a cKDTree over it)."""
     part = np.asarray(part_points, dtype=np.float64)
-    centres = np.asarray(centres, dtype=np.float64)
     spread = part[farthest_point_indices(part, min(count, len(part)), np.random.default_rng(0))]
-    order = np.argsort(np.linalg.norm(centres[:, None] - spread[None], axis=-1), axis=1)
-    nearest = part[cKDTree(part).query(centres)[1]]
+    order = np.argsort(np.linalg.norm(np.asarray(centres)[:, None] - spread[None], axis=-1), axis=1)
     anchors = np.concatenate([nearest[:, None], spread[order]], axis=1)
-    normals = cloud_normals(anchors.reshape(-1, 3), cloud).reshape(anchors.shape)
+    normals = cloud_normals(anchors.reshape(-1, 3), cloud_tree).reshape(anchors.shape)
     return anchors, normals
 
 
-def cloud_normals(at: np.ndarray, cloud: np.ndarray, neighbours: int = NORMAL_NEIGHBOURS) -> np.ndarray:
-    """(K, 3) unit normals (sign arbitrary) of a cloud (N, 3) m at points ``at`` (K, 3): the direction
-    of least spread of each point's nearest ``neighbours`` cloud points."""
-    cloud = np.asarray(cloud, dtype=np.float64)
-    _, idx = cKDTree(cloud).query(at, k=min(neighbours, len(cloud)))
+def cloud_normals(at: np.ndarray, cloud_tree: cKDTree, neighbours: int = NORMAL_NEIGHBOURS) -> np.ndarray:
+    """(K, 3) unit normals (sign arbitrary) at points ``at`` (K, 3) m of the cloud in ``cloud_tree``
+    (a cKDTree): the direction of least spread of each point's nearest ``neighbours`` cloud points."""
+    cloud = cloud_tree.data
+    _, idx = cloud_tree.query(at, k=min(neighbours, len(cloud)))
     nb = cloud[np.asarray(idx).reshape(len(at), -1)]
     centred = nb - nb.mean(1, keepdims=True)
     _, vecs = np.linalg.eigh(np.einsum("kni,knj->kij", centred, centred))
@@ -90,7 +89,7 @@ def anchored_frames(anchors: np.ndarray, exits: np.ndarray, normals: np.ndarray,
     made orthogonal to x. Ordered by anchor rank plus turn (one anchor weighs as one step).
     """
     m, a = anchors.shape[:2]
-    x = normals / np.linalg.norm(normals, axis=-1, keepdims=True)
+    x = _unit(normals)
     inward = _unit(np.asarray(centroid, dtype=np.float64) - anchors)
     hand = np.broadcast_to(_unit(approach)[:, None], x.shape)
     # last resort (both along the normal): any direction across it

@@ -209,24 +209,26 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
         # a centre whose nearest cloud point is off the named part moves to the part's nearest point
         start_frames = base[idx].copy()
         centres = start_frames[:, :3, 3]
-        off = labels[tree.query(centres, workers=-1)[1]] != target
+        part_pts = pts[labels == target]
+        near = tree.query(centres, workers=-1)[1]
+        nearest = pts[near]                      # each centre's nearest point of the named part
+        off = labels[near] != target
         if off.any():
-            part_pts = pts[labels == target]
-            centres[off] = part_pts[cKDTree(part_pts).query(centres[off], workers=-1)[1]]
+            nearest[off] = centres[off] = part_pts[cKDTree(part_pts).query(centres[off], workers=-1)[1]]
         cand = candidate_frames(start_frames, config)                            # (M, K, 4, 4)
         cand_pairs = np.broadcast_to(pairs[idx][:, None], (*cand.shape[:2], 2, 3))
-        got = _first_working(cand, cand_pairs, pts, labels, target, tree, field, config)
-        poses[idx], widths[idx], code[idx], on_part[idx] = got[:4]
-        rest = np.flatnonzero(~got[4])
+        poses[idx], widths[idx], code[idx], on_part[idx], found = _first_working(
+            cand, cand_pairs, pts, labels, target, tree, field, config)
+        rest = np.flatnonzero(~found)
         if len(rest):  # no frame of the hand's fits: the part where it is thin, near the hand's grasp
-            anchors, normals = part_anchors(pts[labels == target], pts, centres[rest])
+            anchors, normals = part_anchors(part_pts, tree, centres[rest], nearest[rest])
             exits = exit_points(anchors.reshape(-1, 3), normals.reshape(-1, 3), field,
                                 config.max_width).reshape(anchors.shape)
             cand, cand_pairs = anchored_frames(anchors, exits, normals, start_frames[rest, :3, 2], pts.mean(0))
-            more = _first_working(cand, cand_pairs, pts, labels, target, tree, field, config)
-            sel = rest[more[4]]
-            poses[idx[sel]], widths[idx[sel]] = more[0][more[4]], more[1][more[4]]
-            code[idx[sel]], on_part[idx[sel]] = 5, more[3][more[4]]
+            got_pose, got_width, _, got_part, hit = _first_working(cand, cand_pairs, pts, labels, target, tree,
+                                                                   field, config)
+            sel = idx[rest[hit]]
+            poses[sel], widths[sel], code[sel], on_part[sel] = got_pose[hit], got_width[hit], 5, got_part[hit]
     elif len(idx):
         code[idx] = 3  # the segmenter found no point of the named part
     status = np.asarray(STATUSES_BY_CODE, dtype=object)[code]

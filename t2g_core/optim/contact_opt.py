@@ -118,6 +118,7 @@ def energy(hand, pose, betas, transl, fingers, obj: ObjectField, cfg: OptimConfi
 
 TORQUE_SCALE_M = 0.05
 NORMAL_STEP_M = 0.004  # central differences about one field cell wide: smooth normals
+_STEPS = torch.cat([torch.eye(3), -torch.eye(3)]) * NORMAL_STEP_M  # (6, 3)
 
 
 def closure(vertices: torch.Tensor, tips: torch.Tensor, use: torch.Tensor, obj: ObjectField) -> torch.Tensor:
@@ -125,8 +126,7 @@ def closure(vertices: torch.Tensor, tips: torch.Tensor, use: torch.Tensor, obj: 
     the fingers in use (use (G, 5)); vertices (G, V, 3) m. The normals are central differences of
     the field's SDF, so the term is differentiable in the tip positions."""
     pos = vertices[:, tips].mean(2)                                             # (G, 5, 3)
-    steps = torch.cat([torch.eye(3), -torch.eye(3)]).to(pos) * NORMAL_STEP_M    # (6, 3)
-    probe = obj.query(pos[..., None, :] + steps, channels=(SDF,))[..., 0]      # (G, 5, 6)
+    probe = obj.query(pos[..., None, :] + _STEPS.to(pos), channels=(SDF,))[..., 0]  # (G, 5, 6)
     inward = -torch.nn.functional.normalize(probe[..., :3] - probe[..., 3:], dim=-1)
     act = use[..., None]
     centre = (act * pos).sum(1, keepdim=True) / act.sum(1, keepdim=True).clamp(min=1.0)

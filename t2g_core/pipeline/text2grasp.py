@@ -52,6 +52,15 @@ from t2g_core.text.prompt_parse import parse_prompt
 MAX_POINT_RADIUS_M = 0.02
 
 
+def preset_optim(preset: SettingsPreset, base: OptimConfig = OptimConfig()) -> OptimConfig:
+    """``base`` with the optimiser settings of ``preset``: its budget, stopping rule and closure
+    weight, and ``OptimConfig``'s default learning rates times its ``opt_lr_scale``."""
+    paper = OptimConfig()
+    return replace(base, iterations=preset.opt_iterations, tolerance=preset.opt_tolerance, window=preset.opt_window,
+                   w_closure=preset.opt_closure, lr_pose=paper.lr_pose * preset.opt_lr_scale,
+                   lr_betas=paper.lr_betas * preset.opt_lr_scale, lr_transl=paper.lr_transl * preset.opt_lr_scale)
+
+
 @dataclass(frozen=True)
 class PipelineConfig:
     """Run-time options; ``synthesize`` keyword arguments override them per call. The sampler and
@@ -60,11 +69,7 @@ class PipelineConfig:
     diffusion_steps: int | None = FAST.diffusion_steps  # None: the model's T (100)
     eta: float = FAST.eta  # 0: deterministic DDIM, 1: DDPM (models.diffusion.sampler)
     guidance: float | None = None  # classifier-free guidance scale; None: the diffusion model's cfg.guidance
-    optim: OptimConfig = OptimConfig(iterations=FAST.opt_iterations, tolerance=FAST.opt_tolerance,
-                                     window=FAST.opt_window, w_closure=FAST.opt_closure,
-                                     lr_pose=OptimConfig.lr_pose * FAST.opt_lr_scale,
-                                     lr_betas=OptimConfig.lr_betas * FAST.opt_lr_scale,
-                                     lr_transl=OptimConfig.lr_transl * FAST.opt_lr_scale)
+    optim: OptimConfig = preset_optim(FAST)
     field_points: int = 2048  # cloud points used for the fields, segment masks and scores
     # m: the object field counts a sphere this big round each cloud point as the object, so the
     # optimiser keeps the hand that far clear of the points. Larger: less penetration of the true
@@ -101,12 +106,9 @@ class PipelineConfig:
     def for_preset(self, preset: str | SettingsPreset) -> "PipelineConfig":
         """This config with the sampler and optimiser settings of ``preset`` ("fast", "paper"); the
         learning rates become ``OptimConfig``'s defaults times the preset's ``opt_lr_scale``."""
-        p, paper = get_preset(preset), OptimConfig()
-        optim = replace(self.optim, iterations=p.opt_iterations, tolerance=p.opt_tolerance, window=p.opt_window,
-                        w_closure=p.opt_closure, lr_pose=paper.lr_pose * p.opt_lr_scale, lr_betas=paper.lr_betas * p.opt_lr_scale,
-                        lr_transl=paper.lr_transl * p.opt_lr_scale)
+        p = get_preset(preset)
         return replace(self, diffusion_steps=p.diffusion_steps, eta=p.eta, candidates_per_grasp=p.candidates_per_grasp,
-                       optim=optim)
+                       optim=preset_optim(p, self.optim))
 
 
 class Text2Grasp:
