@@ -5,7 +5,9 @@ heavy work runs in worker threads and the inference process), and rclpy's
 MultiThreadedExecutor left the 20 Hz timer of the grasp node up to 2.6 s
 late under 30 Hz clouds while using half a core to hand callbacks to its
 pool (scripts/bench_ros_load.py; 7-13 ms worst with this one). SIGINT and SIGTERM end the spin
-(rclpy's signal handlers shut the context down); every node is then
+(rclpy's signal handlers shut the context down; a signal that lands while the
+executor builds its wait set surfaces as an RCLError on the dead context and
+counts as the same clean stop); every node is then
 destroyed (each stops and joins its worker threads in ``destroy_node``) and
 rclpy shut down, and the exit code is 0. A refused parameter or a model that
 cannot load ends the process with a one-line error and exit code 2.
@@ -20,6 +22,7 @@ from typing import Callable, Sequence
 import rclpy
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
@@ -55,6 +58,9 @@ def run_nodes(factories: Sequence[Callable[[], Node]], argv: list[str]) -> int:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except _rclpy.RCLError:
+        if executor.context.ok():
+            raise
     except (InputError, ParameterException) as exc:
         print(f"{os.path.basename(argv[0])}: error: {exc}", file=sys.stderr)
         code = EXIT_BAD_SETUP
