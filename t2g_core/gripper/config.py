@@ -21,6 +21,8 @@ class GripperConfig:
     approach_distance: how far back along -z the palm travels in the swept-volume check.
     contact_distance: a fingertip this close to the cloud counts as in contact.
     force_n: the force each finger closes with in the simulation check; friction: of the finger pads.
+    lever_fallback: a grasp from the hand's own frame whose closing line passes farther than this
+    from the cloud's centroid gives way to a part-normal one that passes at most half as far.
     rotations_deg, tilts_deg, depths: the candidates tried when the hand's own frame does not fit
     (turned about the approach axis; approach tilted about the closing axis; degrees; moved
     along the approach towards the object, m).
@@ -38,6 +40,7 @@ class GripperConfig:
     contact_distance: float = 0.02
     force_n: float = 70.0
     friction: float = 1.0
+    lever_fallback: float = 0.06
     rotations_deg: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 75.0, -75.0, 90.0)
     tilts_deg: tuple[float, ...] = (0.0, 25.0, -25.0, 50.0, -50.0)
     depths: tuple[float, ...] = (0.0, 0.01, 0.02)

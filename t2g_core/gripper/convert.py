@@ -13,7 +13,9 @@ The jaws then close on the piece of the cloud the hand holds along that axis
 (``jaw_span``): the centre moves to its middle and the width is its extent
 plus a margin, at least the contact distance plus the margin. Where no turn or
 tilt of that frame fits, the jaws take the part where it is thin near the
-hand's grasp (``antipodal``). See ``t2g_core.gripper`` for the pose convention.
+hand's grasp (``antipodal``); so they do where the working frame's closing line passes far from
+the object's middle and theirs nearer (``closing_lever``). See ``t2g_core.gripper`` for the pose
+convention.
 """
 from __future__ import annotations
 
@@ -36,6 +38,7 @@ _KNUCKLES = [DIGIT_JOINTS[f][0] for f in ("index", "middle", "ring", "little")]
 SPAN_BAND_M = 0.005  # the jaws' span counts cloud points this close to the closing line
 SPAN_GAP_M = 0.015  # along the closing line, a wider gap between cloud points separates two pieces
 _MIN_AXIS_M = 1e-4  # shorter contact pairs (one cloud point for both) take the fingertips' axis
+LEVER_GAIN = 0.5  # a part-normal grasp replaces a long-lever one when its lever is at most this share of it
 
 
 @dataclass
@@ -190,8 +193,10 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     cloud point lies on ``part`` and whose swept volume is free (``collision_free``, with
     ``field``'s signed distance when given) is the grasp. When none is, the frames closing along the
     part's normal near the centre (``antipodal``: a mug's wall, a pan's rim) are tried the same way;
-    when none of those is either, the unturned candidate is returned with the reason. Same order
-    as the input.
+    when none of those is either, the unturned candidate is returned with the reason. A working
+    candidate whose closing line passes farther than ``config.lever_fallback`` from the cloud's
+    centroid gives way to the first working part-normal one that passes at most half as far. Same
+    order as the input.
     """
     pts = np.asarray(points, dtype=np.float64)
     labels = np.asarray(point_labels)
@@ -219,14 +224,20 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
         cand_pairs = np.broadcast_to(pairs[idx][:, None], (*cand.shape[:2], 2, 3))
         poses[idx], widths[idx], code[idx], on_part[idx], found = _first_working(
             cand, cand_pairs, pts, labels, target, tree, field, config)
-        rest = np.flatnonzero(~found)
-        if len(rest):  # no frame of the hand's fits: the part where it is thin, near the hand's grasp
+        centroid = pts.mean(0)
+        lever = closing_lever(poses[idx], centroid)
+        # no frame of the hand's fits, or the one that does closes far from the object's middle
+        long_lever = found & (lever > config.lever_fallback)
+        rest = np.flatnonzero(~found | long_lever)
+        if len(rest):  # the part where it is thin, near the hand's grasp
             anchors, normals = part_anchors(part_pts, tree, centres[rest], nearest[rest])
             exits = exit_points(anchors.reshape(-1, 3), normals.reshape(-1, 3), field,
                                 config.max_width).reshape(anchors.shape)
-            cand, cand_pairs = anchored_frames(anchors, exits, normals, start_frames[rest, :3, 2], pts.mean(0))
+            cand, cand_pairs = anchored_frames(anchors, exits, normals, start_frames[rest, :3, 2], centroid)
             got_pose, got_width, _, got_part, hit = _first_working(cand, cand_pairs, pts, labels, target, tree,
                                                                    field, config)
+            shorter = closing_lever(got_pose, centroid) <= LEVER_GAIN * lever[rest]
+            hit &= ~long_lever[rest] | shorter
             sel = idx[rest[hit]]
             poses[sel], widths[sel], code[sel], on_part[sel] = got_pose[hit], got_width[hit], 5, got_part[hit]
     elif len(idx):
@@ -289,6 +300,13 @@ def _try_candidates(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels
         free[test] = collision_free_local(local, flat[test], width[test], field, config)
     code = np.select([~fits, ~part_ok, ~free], [2, 3, 4], 5)
     return (flat.reshape(m, c, 4, 4), width.reshape(m, c), code.reshape(m, c), part_ok.reshape(m, c))
+
+
+def closing_lever(poses: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """(G,) m: distance of ``point`` (3,) from each pose's closing line (through its origin along x);
+    NaN poses give NaN. Gravity's torque about the closing axis, which only the pads' friction
+    resists, is at most the load times this distance for the centre of mass at ``point``."""
+    return np.linalg.norm(np.cross(np.asarray(point) - poses[:, :3, 3], poses[:, :3, 0]), axis=-1)
 
 
 def _unit(v: np.ndarray) -> np.ndarray:

@@ -6,6 +6,7 @@ import trimesh
 from t2g_core.errors import InputError
 from t2g_core.gripper import GripperConfig, collision_free, gripper_from_contacts, gripper_grasps, hand_contacts, jaw_span
 from t2g_core.gripper.antipodal import anchored_frames
+from t2g_core.gripper.convert import closing_lever
 from t2g_core.optim import build_object_field
 
 from .conftest import box_cloud, pinch
@@ -158,3 +159,26 @@ def test_part_normal_frames_are_right_handed_and_close_along_the_normal():
     np.testing.assert_allclose(np.abs((rot[:, 0, :, 0] * normals[:, 0]).sum(-1)), 1.0, atol=1e-9)
     np.testing.assert_allclose(poses[:, 0, :3, 3], anchors[:, 0], atol=1e-12)
     np.testing.assert_allclose(pairs[:, 0], np.stack([anchors[:, 0], anchors[:, 0] + 0.01 * normals[:, 0]], 1))
+
+
+def _glass_like() -> tuple[np.ndarray, np.ndarray]:
+    """A 7 cm square foot 6 mm thick (label 0) under a 30 cm column (label 1): the centroid stands high."""
+    foot = box_cloud((0.07, 0.07, 0.006), n=6000)
+    column = box_cloud((0.015, 0.015, 0.30), n=6000, centre=(0.0, 0.0, 0.153))
+    return np.concatenate([foot, column]), np.repeat([0, 1], [len(foot), len(column)])
+
+
+def test_a_pinch_far_from_the_middle_gives_way_to_one_through_the_part():
+    # the hand pinches the foot across its 7 cm (closing line 9 cm below the centroid): the glass would
+    # turn about that line, so the jaws take the foot's thickness instead, nearer the middle
+    pts, labels = _glass_like()
+    verts, joints = pinch([-0.036, 0, 0], {"index": [0.036, 0.006, 0], "middle": [0.036, -0.006, 0]})
+    names = ("base", "stem")
+    across = _one(pts, verts, joints, labels, "base", names, GripperConfig(lever_fallback=1.0))
+    assert across.status.tolist() == ["ok"] and abs(across.poses[0, 0, 0]) > 0.95   # the hand's own line
+    grip = _one(pts, verts, joints, labels, "base", names)
+    assert grip.status.tolist() == ["ok"] and grip.on_part[0], grip.status
+    assert abs(grip.poses[0, 2, 0]) > 0.95                      # closing through the foot's thickness
+    assert grip.widths[0] == pytest.approx(0.006 + GripperConfig().width_margin, abs=0.003)
+    lever = closing_lever(grip.poses, pts.mean(0))
+    assert lever[0] <= 0.5 * closing_lever(across.poses, pts.mean(0))[0]
