@@ -22,7 +22,8 @@ class GripperConfig:
     contact_distance: a fingertip this close to the cloud counts as in contact.
     force_n: the force each finger closes with in the simulation check; friction: of the finger pads.
     lever_fallback: a grasp from the hand's own frame whose closing line passes farther than this
-    from the cloud's centroid gives way to a part-normal one that passes at most half as far.
+    from the cloud's centroid gives way to the first working part-normal one, when that one's
+    passes at most half as far.
     rotations_deg, tilts_deg, depths: the candidates tried when the hand's own frame does not fit
     (turned about the approach axis; approach tilted about the closing axis; degrees; moved
     along the approach towards the object, m).

@@ -195,8 +195,8 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     part's normal near the centre (``antipodal``: a mug's wall, a pan's rim) are tried the same way;
     when none of those is either, the unturned candidate is returned with the reason. A working
     candidate whose closing line passes farther than ``config.lever_fallback`` from the cloud's
-    centroid gives way to the first working part-normal one that passes at most half as far. Same
-    order as the input.
+    centroid gives way to the first working part-normal one, when that one's line passes at most
+    ``LEVER_GAIN`` as far. Same order as the input.
     """
     pts = np.asarray(points, dtype=np.float64)
     labels = np.asarray(point_labels)

@@ -6,7 +6,7 @@ import trimesh
 from t2g_core.errors import InputError
 from t2g_core.gripper import GripperConfig, collision_free, gripper_from_contacts, gripper_grasps, hand_contacts, jaw_span
 from t2g_core.gripper.antipodal import anchored_frames
-from t2g_core.gripper.convert import closing_lever
+from t2g_core.gripper.convert import LEVER_GAIN, closing_lever
 from t2g_core.optim import build_object_field
 
 from .conftest import box_cloud, pinch
@@ -181,4 +181,4 @@ def test_a_pinch_far_from_the_middle_gives_way_to_one_through_the_part():
     assert abs(grip.poses[0, 2, 0]) > 0.95                      # closing through the foot's thickness
     assert grip.widths[0] == pytest.approx(0.006 + GripperConfig().width_margin, abs=0.003)
     lever = closing_lever(grip.poses, pts.mean(0))
-    assert lever[0] <= 0.5 * closing_lever(across.poses, pts.mean(0))[0]
+    assert lever[0] <= LEVER_GAIN * closing_lever(across.poses, pts.mean(0))[0]
