@@ -108,14 +108,13 @@ def rest_root_joints(hand_names: np.ndarray, betas: np.ndarray) -> np.ndarray:
     that depends on which others it was computed with.
     """
     from t2g_core.hand import load_hand
-    from t2g_core.hand.base import rest_root_joint
 
     out = np.zeros((len(betas), 3), dtype=np.float64)
     for name in sorted(set(str(h) for h in hand_names)):
         sel = np.flatnonzero(np.asarray(hand_names) == name)
         hand = load_hand(name).double()
         for chunk in np.array_split(sel, max(1, len(sel) // 4096)):
-            out[chunk] = rest_root_joint(hand, torch.as_tensor(betas[chunk], dtype=torch.float64)).numpy()
+            out[chunk] = hand.rest_root_joint(torch.as_tensor(betas[chunk], dtype=torch.float64)).numpy()
     return out
 
 

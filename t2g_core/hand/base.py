@@ -33,16 +33,6 @@ DIGIT_JOINTS = {
 TIP_JOINTS = {name: 16 + i for i, name in enumerate(FINGERS)}
 
 
-def rest_root_joint(hand, betas: torch.Tensor) -> torch.Tensor:
-    """(B, 3) m: the root joint of ``hand`` for ``betas`` (B, 10) at zero pose and zero transl.
-
-    MANO turns the hand about this point, so rotating a grasp needs it
-    (``t2g_core.geometry.views.rotate_grasps``).
-    """
-    with torch.no_grad():
-        return hand(torch.zeros(len(betas), NUM_POSE, device=betas.device, dtype=betas.dtype), betas).joints[:, 0]
-
-
 @dataclass(frozen=True)
 class HandOutput:
     """Result of a forward pass. vertices: (B, V, 3) m; joints: (B, 21, 3) m."""

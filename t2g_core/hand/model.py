@@ -102,6 +102,15 @@ class HandModel(torch.nn.Module):
         tips = out.vertices[:, self.tip_anchor_ids]
         return HandOutput(vertices=out.vertices, joints=torch.cat([out.joints, tips], dim=1))
 
+    def rest_root_joint(self, betas: torch.Tensor) -> torch.Tensor:
+        """(B, 3) m: the root joint for ``betas`` (B, 10) at zero pose and zero transl, in the
+        model's dtype. MANO turns the hand about this point, so rotating a grasp needs it
+        (``geometry.views.rotate_grasps``). It is linear in the betas (the regressor's root row
+        applied to the shaped template), so no skinning is run."""
+        reg = self.layer.J_regressor[0]                                        # (V,)
+        dirs = torch.einsum("v,vck->ck", reg, self.layer.shapedirs)            # (3, 10)
+        return reg @ self.layer.v_template + _batch(betas, NUM_BETAS, "betas").to(dirs.dtype) @ dirs.T
+
     # ------------------------------------------------------------------ anatomy
     def pose_to_anatomical(self, pose: torch.Tensor) -> torch.Tensor:
         """(B, 15, 3) (twist, spread, bend) radians of joints 1..15 (frames: ``limits.py``)."""

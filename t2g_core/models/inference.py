@@ -17,7 +17,6 @@ from scipy.spatial import cKDTree
 from t2g_core.geometry.views import resample_indices, rotate_grasps, translate_grasps
 from t2g_core.domain.schema import SLICES
 from t2g_core.errors import InputError
-from t2g_core.hand.base import rest_root_joint
 from t2g_core.models.canonical import canonical_rotation
 from t2g_core.models.diffusion import sampler
 from t2g_core.models.diffusion.model import NULL_PROMPT
@@ -121,7 +120,7 @@ def generate_grasps(
     g = g.double().cpu().numpy()
     if canonical:
         betas = torch.as_tensor(g[:, SLICES["betas"]], dtype=torch.float32, device=device)
-        g = rotate_grasps(g, to_canon.T, rest_root_joint(hand, betas).double().cpu().numpy())
+        g = rotate_grasps(g, to_canon.T, hand.rest_root_joint(betas).double().cpu().numpy())
     g = translate_grasps(g, centroid)
     return binarize_fingers(g).astype(np.float32)
 

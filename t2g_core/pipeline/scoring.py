@@ -43,13 +43,7 @@ def score_grasps(
     use = np.asarray(fingers, dtype=np.float64)
     tip_cm = (tips * use).sum(1) / np.maximum(use.sum(1), 1.0) * 100.0
 
-    verts = vertices.detach().cpu().numpy()
-    n_parts = len(part_names)
-    counts = np.zeros((len(verts), n_parts), dtype=np.int64)
-    for g, v in enumerate(verts):  # one KD-tree per grasp; vectorised over points
-        d, _ = cKDTree(v).query(points, distance_upper_bound=CONTACT_M)
-        hit = np.isfinite(d)
-        counts[g] = np.bincount(point_labels[hit], minlength=n_parts)[:n_parts]
+    counts = contact_counts(vertices.detach().cpu().numpy(), points, point_labels, len(part_names))
     total = counts.sum(1)
     target = part_names.index(target_part)
     share = np.where(total > 0, counts[:, target] / np.maximum(total, 1), 0.0)
@@ -63,6 +57,17 @@ def score_grasps(
         "contact_part": contact_part,
         "score": rank_key(share, pen_cm, tip_cm),
     }
+
+
+def contact_counts(vertices: np.ndarray, points: np.ndarray, point_labels: np.ndarray, num_parts: int) -> np.ndarray:
+    """(G, num_parts) int: per grasp (vertices (G, V, 3) m), the cloud points (N, 3) m within
+    ``CONTACT_M`` of any of its vertices, counted by their label (point_labels (N,) in 0..num_parts-1)."""
+    g_count, v_count = vertices.shape[:2]
+    near = cKDTree(vertices.reshape(-1, 3)).sparse_distance_matrix(cKDTree(points), CONTACT_M, output_type="ndarray")
+    touched = np.unique((near["i"] // v_count) * len(points) + near["j"])  # (grasp, point) pairs, once each
+    counts = np.zeros((g_count, num_parts), dtype=np.int64)
+    np.add.at(counts, (touched // len(points), point_labels[touched % len(points)]), 1)
+    return counts
 
 
 def rank_key(on_part_share: np.ndarray, penetration_cm: np.ndarray, tip_distance_cm: np.ndarray) -> np.ndarray:

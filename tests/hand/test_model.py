@@ -35,6 +35,18 @@ def test_fingertip_joints_are_the_anchor_vertices(openhand):
     assert torch.equal(out.joints[:, 16:], out.vertices[:, openhand.tip_anchor_ids])
 
 
+@pytest.mark.parametrize("hand", ["openhand", "mano_hand"])
+def test_rest_root_joint_is_the_skinned_root_at_zero_pose(hand, request):
+    model = request.getfixturevalue(hand)
+    betas = 2.0 * torch.randn(6, 10, generator=torch.Generator().manual_seed(1))
+    with torch.no_grad():
+        skinned = model(torch.zeros(6, 48), betas).joints[:, 0]
+    root = model.rest_root_joint(betas)
+    assert root.shape == (6, 3)
+    torch.testing.assert_close(root, skinned, atol=1e-6, rtol=0)
+    assert not torch.allclose(root[0], root[1])  # the betas move it
+
+
 def test_rest_joints_match_zero_pose(openhand):
     out = openhand(torch.zeros(1, 48))
     assert torch.allclose(out.joints[0, :16], openhand.rest_joints, atol=1e-6)

@@ -1,0 +1,25 @@
+"""The pipeline's per-grasp contact counts and ranking key."""
+from __future__ import annotations
+
+import numpy as np
+
+from t2g_core.pipeline.scoring import CONTACT_M, contact_counts, rank_key
+
+
+def test_contact_counts_match_brute_force_distances():
+    rng = np.random.default_rng(4)
+    points = rng.uniform(-0.03, 0.03, (300, 3))
+    labels = rng.integers(0, 3, len(points))
+    vertices = rng.uniform(-0.03, 0.03, (1, 1, 3)) + rng.normal(0.0, 0.01, (7, 50, 3))
+    vertices[6] += 1.0  # a hand far from the cloud touches nothing
+    counts = contact_counts(vertices, points, labels, 4)
+    dist = np.linalg.norm(vertices[:, :, None] - points[None, None], axis=-1).min(1)  # (G, N)
+    touched = dist <= CONTACT_M
+    want = np.stack([np.bincount(labels[t], minlength=4) for t in touched])
+    np.testing.assert_array_equal(counts, want)
+    assert counts[:6].sum() > 0 and counts[6].sum() == 0 and counts[:, 3].sum() == 0
+
+
+def test_rank_key_prefers_the_part_then_less_penetration():
+    key = rank_key(np.array([1.0, 0.5, 1.0]), np.array([0.0, 0.0, 0.4]), np.array([0.0, 0.0, 0.0]))
+    assert key[0] > key[2] > key[1]
