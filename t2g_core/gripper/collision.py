@@ -54,16 +54,16 @@ def collision_free(poses: np.ndarray, widths: np.ndarray, points: np.ndarray, fi
 
 def collision_free_local(local: np.ndarray, poses: np.ndarray, widths: np.ndarray, field: ObjectField | None = None,
                          config: GripperConfig = GripperConfig()) -> np.ndarray:
-    """``collision_free`` with the cloud already in each grasp frame: local (G, N, 3) m."""
+    """``collision_free`` with the cloud already in each grasp frame: local (3, G, N) m (``to_grasp_frame``)."""
     poses = np.asarray(poses, dtype=np.float64)
     boxes = gripper_boxes(widths, config)
     rot, origin = poses[:, :3, :3], poses[:, :3, 3]
     free = np.ones(len(poses), dtype=bool)
     for b in range(boxes.shape[1]):  # three boxes, each tested over every grasp and point at once
         lo, hi = boxes[:, None, b, 0].astype(np.float32), boxes[:, None, b, 1].astype(np.float32)
-        inside = np.ones(local.shape[:2], dtype=bool)
-        for axis in (2, 0, 1):  # one coordinate at a time: several times faster than (G, N, 3) masks
-            inside &= (local[..., axis] >= lo[..., axis]) & (local[..., axis] <= hi[..., axis])
+        inside = np.ones(local.shape[1:], dtype=bool)
+        for axis in (2, 0, 1):  # one coordinate plane at a time
+            inside &= (local[axis] >= lo[..., axis]) & (local[axis] <= hi[..., axis])
         free &= ~inside.any(-1)
     if field is None or not free.any():
         return free

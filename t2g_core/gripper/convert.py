@@ -73,7 +73,7 @@ def hand_contacts(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray, 
     finger = to_tip.argmin(-1)
     g, v = np.nonzero(to_tip.min(-1) <= TIP_RADIUS_M)
     f = finger[g, v]
-    dist, idx = tree.query(verts[g, v], workers=-1)
+    dist, idx = tree.query(verts[g, v])
     # per (grasp, finger): the skin vertex nearest to the cloud
     key = g * n_fingers + f
     order = np.lexsort((dist, key))
@@ -161,12 +161,12 @@ def jaw_span(poses: np.ndarray, lower: np.ndarray, upper: np.ndarray, points: np
 
 
 def _span(local: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``jaw_span`` on points already in the grasp frames, local (G, N, 3)."""
-    g, n = np.nonzero((np.abs(local[..., 1]) <= SPAN_BAND_M) & (np.abs(local[..., 2]) <= SPAN_BAND_M))
+    """``jaw_span`` on points already in the grasp frames, local (3, G, N) (``to_grasp_frame``)."""
+    g, n = np.nonzero((np.abs(local[1]) <= SPAN_BAND_M) & (np.abs(local[2]) <= SPAN_BAND_M))
     lower, upper = lo.copy(), hi.copy()
     if not len(g):
         return lower, upper
-    x = local[g, n, 0].astype(np.float64)
+    x = local[0, g, n].astype(np.float64)
     order = np.lexsort((x, g))                      # by grasp, then along x: few points per grasp
     g, x = g[order], x[order]
     new = np.ones(len(x), dtype=bool)
@@ -215,11 +215,11 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
         start_frames = base[idx].copy()
         centres = start_frames[:, :3, 3]
         part_pts = pts[labels == target]
-        near = tree.query(centres, workers=-1)[1]
+        near = tree.query(centres)[1]
         nearest = pts[near]                      # each centre's nearest point of the named part
         off = labels[near] != target
         if off.any():
-            nearest[off] = centres[off] = part_pts[cKDTree(part_pts).query(centres[off], workers=-1)[1]]
+            nearest[off] = centres[off] = part_pts[cKDTree(part_pts).query(centres[off])[1]]
         cand = candidate_frames(start_frames, config)                            # (M, K, 4, 4)
         cand_pairs = np.broadcast_to(pairs[idx][:, None], (*cand.shape[:2], 2, 3))
         poses[idx], widths[idx], code[idx], on_part[idx], found = _first_working(
@@ -291,12 +291,12 @@ def _try_candidates(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels
     flat[:, :3, 3] += shift[:, None] * flat[:, :3, 0]
     width = hi - lo + config.width_margin
     fits = width <= config.max_width
-    part_ok = labels[tree.query(flat[:, :3, 3], workers=-1)[1]] == target
+    part_ok = labels[tree.query(flat[:, :3, 3])[1]] == target
     free = np.zeros(len(flat), dtype=bool)
     test = fits & part_ok
     if test.any():
-        local = local[test]
-        local[..., 0] -= shift[test, None].astype(np.float32)                  # the frames moved along x
+        local = local[:, test]
+        local[0] -= shift[test, None].astype(np.float32)                       # the frames moved along x
         free[test] = collision_free_local(local, flat[test], width[test], field, config)
     code = np.select([~fits, ~part_ok, ~free], [2, 3, 4], 5)
     return (flat.reshape(m, c, 4, 4), width.reshape(m, c), code.reshape(m, c), part_ok.reshape(m, c))

@@ -13,8 +13,11 @@ def frames(x: np.ndarray, y: np.ndarray, z: np.ndarray, origin: np.ndarray) -> n
 
 
 def to_grasp_frame(poses: np.ndarray, points: np.ndarray, dtype: type = np.float64) -> np.ndarray:
-    """(G, N, 3) of ``dtype``: cloud points (N, 3) m expressed in each grasp frame of poses (G, 4, 4)."""
+    """(3, G, N) of ``dtype``, coordinate first: cloud points (N, 3) m expressed in each grasp frame
+    of poses (G, 4, 4). One matrix product for all frames; each coordinate's (G, N) plane is
+    contiguous, which is what the box and band tests that follow run fastest on."""
     poses = np.asarray(poses, dtype=np.float64)
     rot = poses[:, :3, :3]
-    shift = np.matmul(poses[:, None, :3, 3], rot).astype(dtype)         # (G, 1, 3)
-    return np.matmul(np.asarray(points, dtype=dtype)[None], rot.astype(dtype)) - shift
+    axes = rot.transpose(2, 0, 1).reshape(-1, 3).astype(dtype)             # row (j, g): axis j of frame g
+    shift = np.einsum("gij,gi->jg", rot, poses[:, :3, 3]).astype(dtype)     # (3, G)
+    return (axes @ np.asarray(points, dtype=dtype).T).reshape(3, len(poses), -1) - shift[..., None]

@@ -43,3 +43,20 @@ def test_many_grasps_at_once():
     poses[1, :3, 3] = [0.5, 0.0, 0.0]
     pts = np.array([[0.03, 0.0, 0.0]])
     assert collision_free(poses, np.array([0.04, 0.04, 0.08]), pts, None, CFG).tolist() == [False, True, True]
+
+
+def test_to_grasp_frame_is_the_inverse_transform_coordinate_first():
+    from scipy.spatial.transform import Rotation
+
+    from t2g_core.gripper.frames import to_grasp_frame
+
+    rng = np.random.default_rng(2)
+    poses = np.tile(np.eye(4), (4, 1, 1))
+    poses[:, :3, :3] = Rotation.random(4, random_state=2).as_matrix()
+    poses[:, :3, 3] = rng.normal(0.0, 0.1, (4, 3))
+    pts = rng.normal(0.0, 0.1, (9, 3))
+    want = np.stack([(np.linalg.inv(p) @ np.c_[pts, np.ones(len(pts))].T)[:3] for p in poses], 1)  # (3, G, N)
+    got = to_grasp_frame(poses, pts)
+    assert got.shape == (3, 4, 9)
+    np.testing.assert_allclose(got, want, atol=1e-12)
+    np.testing.assert_allclose(to_grasp_frame(poses, pts, np.float32), want, atol=1e-6)
