@@ -11,7 +11,7 @@ publish the messages or write them to a bag.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, Callable, Mapping, Protocol
+from typing import Any, Callable, Iterator, Mapping, Protocol
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
@@ -121,14 +121,17 @@ class Synthesizer(Protocol):
 
 @dataclass(frozen=True)
 class GraspReply:
-    """What one request publishes. ``messages``: topic -> message (or CDR bytes) of the grasp outputs."""
+    """What one request publishes: the result, the grasp outputs of a good request (made from
+    ``grasps`` with ``options`` as they are published, so the result goes out before the heavy
+    marker arrays are written) and the status."""
 
     request_id: str
     header: Header
     result: dict[str, Any]
-    messages: dict[str, Any]
     level: str  # of the status: "OK", "WARN" or "ERROR"
     summary: str  # the status message
+    grasps: GraspSet | None = None  # None: a failed request, which publishes the result and status only
+    options: RequestOptions | None = None
 
     @property
     def ok(self) -> bool:
@@ -140,11 +143,16 @@ class GraspReply:
             "request_id": self.request_id, "latency_s": latency_s, "num_grasps": len(self.result["grasps"]),
             "error": self.result["error"], **extra}, name=name)
 
-    def outputs(self, latency_s: float, name: str, **extra: Any) -> list[tuple[str, Any]]:
-        """(topic, message) pairs in the order of :data:`OUTPUTS`; the status as :meth:`status` makes it."""
-        made = {RESULT: String(data=result_json(self.result)), **self.messages,
-                STATUS: self.status(latency_s, name, **extra)}
-        return [(o.topic, made[o.topic]) for o in OUTPUTS if o.topic in made]
+    def outputs(self, latency_s: float, name: str, **extra: Any) -> Iterator[tuple[str, Any]]:
+        """(topic, message or CDR bytes) pairs in the order of :data:`OUTPUTS`, each made when it is
+        asked for; the status as :meth:`status` makes it. Outputs with nothing to say (no joint
+        states for zero grasps) are left out."""
+        yield RESULT, String(data=result_json(self.result))
+        if self.grasps is not None:
+            for o in OUTPUTS:
+                if o.build is not None and (msg := o.build(self.grasps, self.header, self.options)) is not None:
+                    yield o.topic, msg
+        yield STATUS, self.status(latency_s, name, **extra)
 
 
 def cloud_points(cloud: PointCloud2, max_points: int) -> np.ndarray:
@@ -179,7 +187,7 @@ def failure(request_id: str, prompt: str, header: Header, error: str, level: str
     """The ``ok: false`` reply: the result with ``error`` and a status of ``level``, nothing else."""
     result = error_result(request_id=request_id, prompt=prompt, frame_id=header.frame_id, stamp=header.stamp,
                           error=error)
-    return GraspReply(request_id, header, result, {}, level, error)
+    return GraspReply(request_id, header, result, level, error)
 
 
 def serve(pipeline: Synthesizer, cloud: PointCloud2, prompt: str, request_id: str,
@@ -200,6 +208,5 @@ def serve(pipeline: Synthesizer, cloud: PointCloud2, prompt: str, request_id: st
     except InputError as exc:
         return failure(request_id, prompt, header, str(exc))
     result = grasp_result(grasps, request_id=request_id, frame_id=header.frame_id, stamp=header.stamp)
-    made = {o.topic: o.build(grasps, header, options) for o in OUTPUTS if o.build is not None}
     summary = f"{len(grasps)} grasps for {grasps.part or '?'} of {grasps.category or '?'}"
-    return GraspReply(request_id, header, result, {k: v for k, v in made.items() if v is not None}, "OK", summary)
+    return GraspReply(request_id, header, result, "OK", summary, grasps, options)
