@@ -5,9 +5,8 @@ and 200 contact-optimisation iterations for every grasp. ``fast`` samples the
 same trained model with a few deterministic DDIM steps, stops each grasp's
 optimisation once its energy no longer falls and adds a force-closure term to
 the optimiser's energy (opposed contacts hold better); its settings were chosen on
-the validation split (docs/INTERFACES.md gives both presets' measured cost
-and quality). Both make ``candidates_per_grasp`` grasps per grasp returned
-and keep the best.
+the validation split (NOTES.md gives both presets' measured cost and quality).
+Both make ``candidates_per_grasp`` grasps per grasp returned and keep the best.
 """
 from __future__ import annotations
 
@@ -47,8 +46,8 @@ class SettingsPreset:
         return asdict(self)
 
 
-FAST = SettingsPreset("fast", diffusion_steps=10, eta=0.0, opt_iterations=100, opt_tolerance=0.01, opt_window=10,
-                      opt_lr_scale=2.0, opt_closure=0.5, candidates_per_grasp=3)
+FAST = SettingsPreset("fast", diffusion_steps=10, eta=0.0, opt_iterations=60, opt_tolerance=0.01, opt_window=10,
+                      opt_lr_scale=3.0, opt_closure=0.5, candidates_per_grasp=2)
 PAPER = SettingsPreset("paper", diffusion_steps=None, eta=1.0, opt_iterations=200, opt_tolerance=0.0,
                        opt_window=10, opt_lr_scale=1.0, opt_closure=0.0, candidates_per_grasp=2)
 PRESETS: dict[str, SettingsPreset] = {p.name: p for p in (FAST, PAPER)}
