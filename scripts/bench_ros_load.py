@@ -18,7 +18,8 @@ process, and reports:
 - latency_s: prompt-to-result time over ROS against the pipeline's own time
   (the sum of the result's timings) per result, p50 and p95. Under load the
   ROS time includes waiting in the queue; the sequential phase (one prompt
-  at a time) shows the pure overhead (target: p50 within +100 ms).
+  at a time) shows the pure overhead (target: p50 within +20 ms); node_overhead is the part
+  spent in the node (its status gives its own prompt-to-publish time), the rest is transport.
 
 Prints the numbers and writes them as one JSON object (``--json``).
 """
@@ -49,9 +50,11 @@ from msg_adapters.point_cloud2 import create_cloud_xyz32
 from t2g_ros import qos
 
 ROOT = Path(__file__).resolve().parents[1]
-# The node's reliable profile with a deeper history: 5 Hz prompts and statuses must not be dropped here.
+# The node's profiles with a deeper history: at 5 Hz prompts a result or status that arrives while the
+# callback is busy with the one before must wait in the queue, not replace it.
 RELIABLE = QoSProfile(depth=100, reliability=qos.RELIABLE.reliability)
-TARGETS = {"rss_growth_mb": 50.0, "max_callback_delay_ms": 50.0, "overhead_p50_s": 0.100}
+RESULTS = QoSProfile(depth=100, reliability=qos.LATCHED.reliability, durability=qos.LATCHED.durability)
+TARGETS = {"rss_growth_mb": 50.0, "max_callback_delay_ms": 50.0, "overhead_p50_s": 0.020}
 
 
 def pipeline_seconds(timings: dict) -> float:
@@ -101,7 +104,8 @@ class Client:
         self.lock = threading.Lock()
         self.results: dict[str, tuple[float, dict]] = {}
         self.delays_ms: list[float] = []  # max_callback_delay_ms of each status
-        self.node.create_subscription(String, "grasps/result", self._on_result, qos.LATCHED)
+        self.node_latency: dict[str, float] = {}  # request_id -> the node's own prompt-to-publish time
+        self.node.create_subscription(String, "grasps/result", self._on_result, RESULTS)
         self.node.create_subscription(DiagnosticArray, "grasps/status", self._on_status, RELIABLE)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
@@ -116,6 +120,9 @@ class Client:
     def _on_status(self, msg: DiagnosticArray) -> None:
         for st in msg.status:
             values = {kv.key: kv.value for kv in st.values}
+            if values.get("request_id") and values.get("latency_s"):
+                with self.lock:
+                    self.node_latency[values["request_id"]] = float(values["latency_s"])
             if values.get("max_callback_delay_ms"):
                 with self.lock:
                     self.delays_ms.append(float(values["max_callback_delay_ms"]))
@@ -152,15 +159,21 @@ def every(hz: float, stop: threading.Event, action) -> threading.Thread:
 
 
 def latency(client: Client, sent: dict[str, float]) -> dict:
-    ros, own, overhead = [], [], []
+    """Prompt-to-result seconds over ROS, the pipeline's own, the node's own (prompt received to
+    result published, from its status) and the overheads: ROS - pipeline, node - pipeline."""
+    ros, own, node = [], [], []
     with client.lock:
         for prompt, t_sent in sent.items():
             if prompt in client.results and client.results[prompt][1]["ok"]:
                 t_recv, res = client.results[prompt]
                 ros.append(t_recv - t_sent)
                 own.append(pipeline_seconds(res["timings"]))
-                overhead.append(ros[-1] - own[-1])
-    return {"n": len(ros), "ros": percentiles(ros), "pipeline": percentiles(own), "overhead": percentiles(overhead)}
+                node.append(client.node_latency.get(res["request_id"], float("nan")))
+    ros_a, own_a, node_a = np.array(ros), np.array(own), np.array(node)
+    seen = np.isfinite(node_a)
+    return {"n": len(ros), "ros": percentiles(ros), "pipeline": percentiles(own),
+            "overhead": percentiles(list(ros_a - own_a)),
+            "node_overhead": percentiles(list((node_a - own_a)[seen]))}
 
 
 def main(argv: list[str] | None = None) -> int:

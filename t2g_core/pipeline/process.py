@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import socket
 import threading
 import time
 import traceback
@@ -29,6 +30,10 @@ from t2g_core.pipeline.text2grasp import PipelineConfig
 
 #: CPU priority of the child (``nice`` increment): the host's threads win the CPU when they want it.
 CHILD_NICENESS = 10
+#: Socket buffer per direction (bytes) asked for on the pipe: a request's cloud and its grasps (about
+#: 1 MB each) then cross in one piece rather than in a dozen wake-ups of each side. The kernel caps
+#: it (net.core.wmem_max / rmem_max) for unprivileged processes.
+PIPE_BUFFER_BYTES = 4 << 20
 START_TIMEOUT_S = 300.0
 
 
@@ -86,6 +91,21 @@ def _serve(spec: ProcessSpec, conn) -> None:
         release_free_memory()
 
 
+def _widen_buffers(conn) -> None:
+    """Ask for ``PIPE_BUFFER_BYTES`` of send and receive buffer on a ``multiprocessing`` connection
+    (a Unix socket on Linux; anything else is left as it is)."""
+    try:
+        sock = socket.socket(fileno=os.dup(conn.fileno()))
+    except OSError:
+        return  # not a socket (e.g. a plain pipe)
+    with sock:
+        for option in (socket.SO_SNDBUF, socket.SO_RCVBUF):
+            try:
+                sock.setsockopt(socket.SOL_SOCKET, option, PIPE_BUFFER_BYTES)
+            except OSError:
+                pass
+
+
 class Text2GraspProcess:
     """``Text2Grasp.synthesize`` served by a child process; thread-safe, one call at a time.
 
@@ -115,6 +135,8 @@ class Text2GraspProcess:
     def _start(self) -> None:
         start = time.perf_counter()
         parent, child = self._ctx.Pipe()
+        for end in (parent, child):
+            _widen_buffers(end)
         proc = self._ctx.Process(target=_serve, args=(self.spec, child), name="t2g-inference", daemon=True)
         proc.start()
         child.close()  # ours is closed so that recv() sees EOF when the child dies

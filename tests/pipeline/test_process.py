@@ -85,3 +85,27 @@ def test_closed_process_refuses_calls(served, mug_cloud, pid_alive):
             proc.synthesize(mug_cloud, PROMPT, 2)
     finally:
         served.discard()
+
+
+def test_the_pipe_asks_for_large_socket_buffers():
+    import multiprocessing as mp
+    import socket
+    from pathlib import Path
+
+    from t2g_core.pipeline.process import PIPE_BUFFER_BYTES, _widen_buffers
+
+    a, b = mp.get_context("spawn").Pipe()
+
+    def sndbuf() -> int:
+        sock = socket.socket(fileno=os.dup(a.fileno()))
+        with sock:
+            return sock.getsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF)
+
+    before = sndbuf()
+    _widen_buffers(a)
+    cap = Path("/proc/sys/net/core/wmem_max")
+    allowed = min(PIPE_BUFFER_BYTES, int(cap.read_text())) if cap.exists() else before
+    assert sndbuf() >= max(before, allowed)
+    a.send(np.zeros(10_000))  # the connection still works (80 kB: fits any default buffer unread)
+    assert b.recv().shape == (10_000,)
+    a.close(), b.close()
