@@ -17,13 +17,13 @@ fields of Jazzy's Marker (:data:`MARKER_FIELDS`, checked by the tests).
 """
 from __future__ import annotations
 
-import struct
 from typing import Any
 
 import numpy as np
 from visualization_msgs.msg import Marker, MarkerArray
 
 from msg_adapters.cdr import from_cdr
+from msg_adapters.marker_cdr import MARKER_FIELDS, CdrWriter, write_marker
 from t2g_core.errors import InputError
 from t2g_core.grasp_set import GraspSet
 
@@ -37,12 +37,6 @@ __all__ = [
 ]
 
 COLOR_BY = ("rank", "score")
-#: The fields of visualization_msgs/Marker the writer emits, in CDR order.
-MARKER_FIELDS = (
-    "header", "ns", "id", "type", "action", "pose", "scale", "color", "lifetime", "frame_locked",
-    "points", "colors", "texture_resource", "texture", "uv_coordinates", "text", "mesh_resource",
-    "mesh_file", "mesh_use_embedded_materials",
-)
 #: A cloud marker shows at most this many points (an even subsample), to stay light for RViz.
 MAX_CLOUD_MARKER_POINTS = 20_000
 
@@ -51,71 +45,6 @@ WORST_RGBA = np.array([0.90, 0.10, 0.10, 0.85], dtype=np.float32)
 PART_RGBA = np.array([1.00, 0.55, 0.00, 1.00], dtype=np.float32)
 OBJECT_RGBA = np.array([0.60, 0.60, 0.60, 1.00], dtype=np.float32)
 CLOUD_POINT_SIZE_M = 0.004
-_CDR_LE = b"\x00\x01\x00\x00"  # encapsulation header: plain CDR, little endian
-
-
-class _CdrWriter:
-    """Little-endian CDR (XCDR1): each primitive aligned to its size from the payload start."""
-
-    def __init__(self) -> None:
-        self.buf = bytearray(_CDR_LE)
-
-    def _align(self, n: int) -> None:
-        self.buf += bytes(-(len(self.buf) - len(_CDR_LE)) % n)
-
-    def pack(self, fmt: str, *values: Any) -> None:
-        self._align(struct.calcsize("<" + fmt[-1]))  # formats here use one type each
-        self.buf += struct.pack("<" + fmt, *values)
-
-    def block(self, array: np.ndarray, dtype: str) -> None:
-        """A run of primitives (e.g. a sequence of Points as (N, 3) float64)."""
-        arr = np.ascontiguousarray(array, dtype=dtype)
-        if arr.size:
-            self._align(arr.dtype.itemsize)
-            self.buf += arr.tobytes()
-
-    def string(self, text: str) -> None:
-        data = text.encode("utf-8") + b"\x00"
-        self.pack("I", len(data))
-        self.buf += data
-
-    def header(self, sec: int, nanosec: int, frame_id: str) -> None:
-        self.pack("iI", sec, nanosec)
-        self.string(frame_id)
-
-
-def _write_marker(
-    w: _CdrWriter, stamp: tuple[int, int, str], *, ns: str, marker_id: int, marker_type: int, action: int,
-    scale: tuple[float, float, float] = (1.0, 1.0, 1.0), color: np.ndarray = OBJECT_RGBA,
-    points: np.ndarray | None = None, colors: np.ndarray | None = None,
-) -> None:
-    """One Marker, fields in :data:`MARKER_FIELDS` order; points (N, 3) m, colors (N, 4) or None."""
-    w.header(*stamp)
-    w.string(ns)
-    w.pack("iii", marker_id, marker_type, action)
-    w.pack("7d", 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)  # pose: identity
-    w.pack("3d", *scale)
-    w.pack("4f", *np.asarray(color, dtype=np.float32).tolist())
-    w.pack("iI", 0, 0)  # lifetime 0: until replaced or deleted
-    w.pack("?", False)  # frame_locked
-    pts = np.zeros((0, 3)) if points is None else points
-    w.pack("I", len(pts))
-    w.block(pts, "<f8")
-    cols = np.zeros((0, 4)) if colors is None else colors
-    w.pack("I", len(cols))
-    w.block(cols, "<f4")
-    w.string("")  # texture_resource
-    w.header(0, 0, "")  # texture: sensor_msgs/CompressedImage header, format, data
-    w.string("")
-    w.pack("I", 0)
-    w.pack("I", 0)  # uv_coordinates
-    w.string("")  # text
-    w.string("")  # mesh_resource
-    w.string("")  # mesh_file: filename, data
-    w.pack("I", 0)
-    w.pack("?", False)  # mesh_use_embedded_materials
-
-
 def grasp_colors(grasps: GraspSet, color_by: str = "rank") -> np.ndarray:
     """(G, 4) RGBA float32, best green to worst red.
 
@@ -166,20 +95,21 @@ def grasp_markers_cdr(
     """
     stamp = (int(header.stamp.sec), int(header.stamp.nanosec), str(header.frame_id))
     colors = grasp_colors(grasps, color_by)
-    w = _CdrWriter()
+    w = CdrWriter()
     w.pack("I", 1 + len(grasps) + (cloud is not None))
-    _write_marker(w, stamp, ns="grasps", marker_id=0, marker_type=Marker.TRIANGLE_LIST, action=Marker.DELETEALL)
+    write_marker(w, stamp, ns="grasps", marker_id=0, marker_type=Marker.TRIANGLE_LIST, action=Marker.DELETEALL,
+                 color=OBJECT_RGBA)
     faces = np.asarray(grasps.faces, dtype=np.int64).ravel()
     for g in range(len(grasps)):
-        _write_marker(
+        write_marker(
             w, stamp, ns="grasps", marker_id=g, marker_type=Marker.TRIANGLE_LIST, action=Marker.ADD,
             color=colors[g], points=np.asarray(grasps.vertices[g])[faces],
         )
     if cloud is not None:
         pts, pt_colors = _cloud_points(cloud, part_mask)
-        _write_marker(
+        write_marker(
             w, stamp, ns="object", marker_id=0, marker_type=Marker.POINTS, action=Marker.ADD,
-            scale=(CLOUD_POINT_SIZE_M, CLOUD_POINT_SIZE_M, 0.0), points=pts, colors=pt_colors,
+            scale=(CLOUD_POINT_SIZE_M, CLOUD_POINT_SIZE_M, 0.0), color=OBJECT_RGBA, points=pts, colors=pt_colors,
         )
     return bytes(w.buf)
 

@@ -20,7 +20,7 @@ from std_msgs.msg import Header, String
 
 from msg_adapters.grasp_markers import grasp_markers_cdr
 from msg_adapters.grasp_msgs import diagnostic_array, error_result, grasp_result, joint_state, pose_array, result_json
-from msg_adapters.gripper_msgs import gripper_markers, gripper_pose_array
+from msg_adapters.gripper_msgs import gripper_markers_cdr, gripper_pose_array
 from msg_adapters.point_cloud2 import xyz_from_cloud
 from t2g_core.errors import InputError
 from t2g_core.geometry.sampling import subsample_points
@@ -105,7 +105,7 @@ OUTPUTS: tuple[Output, ...] = (
            lambda g, h, o: grasp_markers_cdr(g, h, color_by=o.marker_color_by)),
     Output("grasps/gripper_poses", "geometry_msgs/msg/PoseArray", True, lambda g, h, o: gripper_pose_array(g, h)),
     Output("grasps/gripper_markers", "visualization_msgs/msg/MarkerArray", True,
-           lambda g, h, o: gripper_markers(g, h)),
+           lambda g, h, o: gripper_markers_cdr(g, h)),
     Output(STATUS, "diagnostic_msgs/msg/DiagnosticArray", False),
 )
 

@@ -11,7 +11,8 @@ per valid grasp three CUBE markers in namespace ``gripper``, ids
 ``3 * rank + (0, 1, 2)``: the finger on the -x side, the finger on the +x
 side (both at the grasp width) and the palm (``t2g_core.gripper.shape``),
 each with the grasp's pose composed with the box's offset and the box's size
-as its scale.
+as its scale. They are written straight to CDR bytes (``gripper_markers_cdr``,
+what the node publishes; ``msg_adapters.marker_cdr``), as the hand markers are.
 """
 from __future__ import annotations
 
@@ -21,11 +22,13 @@ from scipy.spatial.transform import Rotation
 from std_msgs.msg import Header
 from visualization_msgs.msg import Marker, MarkerArray
 
+from msg_adapters.cdr import from_cdr
+from msg_adapters.marker_cdr import CdrWriter, write_marker
 from t2g_core.grasp_set import GraspSet
 from t2g_core.gripper import GripperConfig, GripperGrasps
 from t2g_core.gripper.shape import gripper_parts
 
-__all__ = ["FINGER_RGBA", "PALM_RGBA", "gripper_markers", "gripper_pose_array"]
+__all__ = ["FINGER_RGBA", "PALM_RGBA", "gripper_markers", "gripper_markers_cdr", "gripper_pose_array"]
 
 FINGER_RGBA = (0.15, 0.45, 0.95, 0.9)
 PALM_RGBA = (0.25, 0.25, 0.30, 0.9)
@@ -54,17 +57,25 @@ def gripper_pose_array(grasps: GraspSet, header: Header) -> PoseArray:
     return PoseArray(header=header, poses=[_pose(positions[r], quats[r]) for r in ranks])
 
 
-def gripper_markers(grasps: GraspSet, header: Header, config: GripperConfig = GripperConfig()) -> MarkerArray:
-    """The valid gripper grasps as boxes (see the module docstring)."""
+def gripper_markers_cdr(grasps: GraspSet, header: Header, config: GripperConfig = GripperConfig()) -> bytes:
+    """Raw CDR of the MarkerArray of the valid gripper grasps (see the module docstring); publishers
+    and bags take the bytes as they are."""
     grip, ranks = _valid(grasps)
-    markers = [Marker(header=header, ns="gripper", id=0, action=Marker.DELETEALL)]
-    for r in ranks:
-        pose, rot = grip.poses[r], grip.poses[r][:3, :3]
-        quat = Rotation.from_matrix(rot).as_quat()
+    stamp = (int(header.stamp.sec), int(header.stamp.nanosec), str(header.frame_id))
+    quats = Rotation.from_matrix(grip.poses[ranks, :3, :3]).as_quat() if len(ranks) else np.zeros((0, 4))
+    w = CdrWriter()
+    w.pack("I", 1 + 3 * len(ranks))
+    write_marker(w, stamp, ns="gripper", marker_id=0, marker_type=Marker.ARROW, action=Marker.DELETEALL,
+                 scale=(0.0, 0.0, 0.0), color=(0.0, 0.0, 0.0, 0.0))
+    for r, quat in zip(ranks, quats):
+        pose = grip.poses[r]
         for k, (centre, size) in enumerate(gripper_parts(float(grip.widths[r]), config)):
-            m = Marker(header=header, ns="gripper", id=3 * int(r) + k, type=Marker.CUBE, action=Marker.ADD)
-            m.pose = _pose(pose[:3, 3] + rot @ centre, quat)
-            m.scale.x, m.scale.y, m.scale.z = (float(v) for v in size)
-            m.color.r, m.color.g, m.color.b, m.color.a = PALM_RGBA if k == 2 else FINGER_RGBA
-            markers.append(m)
-    return MarkerArray(markers=markers)
+            write_marker(w, stamp, ns="gripper", marker_id=3 * int(r) + k, marker_type=Marker.CUBE,
+                         action=Marker.ADD, pose=(*(pose[:3, 3] + pose[:3, :3] @ centre), *quat),
+                         scale=tuple(float(v) for v in size), color=PALM_RGBA if k == 2 else FINGER_RGBA)
+    return bytes(w.buf)
+
+
+def gripper_markers(grasps: GraspSet, header: Header, config: GripperConfig = GripperConfig()) -> MarkerArray:
+    """The same MarkerArray as a message (``gripper_markers_cdr``)."""
+    return from_cdr(gripper_markers_cdr(grasps, header, config), MarkerArray)

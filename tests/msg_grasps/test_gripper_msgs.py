@@ -7,7 +7,7 @@ from scipy.spatial.transform import Rotation
 from visualization_msgs.msg import Marker
 
 from msg_adapters.grasp_msgs import grasp_result, result_json
-from msg_adapters.gripper_msgs import gripper_markers, gripper_pose_array
+from msg_adapters.gripper_msgs import FINGER_RGBA, PALM_RGBA, gripper_markers, gripper_markers_cdr, gripper_pose_array
 from t2g_core.gripper import GripperConfig, GripperGrasps, gripper_parts
 
 from .conftest import make_grasps
@@ -71,8 +71,40 @@ def test_markers_are_two_fingers_and_a_palm_per_valid_grasp(header):
         np.testing.assert_allclose([m.pose.position.x, m.pose.position.y, m.pose.position.z],
                                    pose[:3, 3] + pose[:3, :3] @ centre, atol=1e-9)
         np.testing.assert_allclose([m.scale.x, m.scale.y, m.scale.z], size)
+        q = [m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z, m.pose.orientation.w]
+        np.testing.assert_allclose(Rotation.from_quat(q).as_matrix(), pose[:3, :3], atol=1e-9)
+        assert (m.color.r, m.color.g, m.color.b) == pytest.approx((PALM_RGBA if k == 2 else FINGER_RGBA)[:3])
     # the fingers' inner faces lie the grasp width apart along the closing axis
     left, right = boxes[0], boxes[1]
     gap = np.linalg.norm(np.subtract([right.pose.position.x, right.pose.position.y, right.pose.position.z],
                                      [left.pose.position.x, left.pose.position.y, left.pose.position.z]))
     assert gap - cfg.finger_thickness == pytest.approx(gs.gripper.widths[0])
+
+
+def test_marker_bytes_decode_to_the_message_rclpy_builds(header):
+    from geometry_msgs.msg import Pose
+    from visualization_msgs.msg import MarkerArray
+
+    from msg_adapters.cdr import from_cdr, to_cdr
+
+    gs = _with_gripper()
+    cfg = GripperConfig()
+    expected = [Marker(header=header, ns="gripper", id=0, action=Marker.DELETEALL)]
+    expected[0].pose.orientation.w = 1.0
+    for r in gs.gripper.ranks:
+        pose = gs.gripper.poses[r]
+        q = Rotation.from_matrix(pose[:3, :3]).as_quat()
+        for k, (centre, size) in enumerate(gripper_parts(gs.gripper.widths[r], cfg)):
+            m = Marker(header=header, ns="gripper", id=3 * int(r) + k, type=Marker.CUBE, action=Marker.ADD)
+            p = pose[:3, 3] + pose[:3, :3] @ centre
+            m.pose = Pose()
+            m.pose.position.x, m.pose.position.y, m.pose.position.z = (float(v) for v in p)
+            m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z, m.pose.orientation.w = (float(v) for v in q)
+            m.scale.x, m.scale.y, m.scale.z = (float(v) for v in size)
+            m.color.r, m.color.g, m.color.b, m.color.a = PALM_RGBA if k == 2 else FINGER_RGBA
+            expected.append(m)
+    reference = to_cdr(MarkerArray(markers=expected))
+    # through rclpy's serialiser, so float32 colours are rounded alike on both sides
+    assert from_cdr(gripper_markers_cdr(gs, header), MarkerArray) == from_cdr(reference, MarkerArray)
+    assert len(gripper_markers_cdr(gs, header)) == len(reference)
+    assert [m.action for m in gripper_markers(make_grasps(), header).markers] == [Marker.DELETEALL]
