@@ -182,7 +182,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cloud-hz", type=float, default=30.0)
     ap.add_argument("--prompt-hz", type=float, default=5.0)
     ap.add_argument("--points", type=int, default=20_000, help="points per cloud (default 20,000)")
-    ap.add_argument("--sequential", type=int, default=5, help="prompts sent one at a time after the load")
+    ap.add_argument("--sequential", type=int, default=20, help="prompts sent one at a time after the load (default 20)")
     ap.add_argument("-p", "--param", action="append", default=[], metavar="NAME:=VALUE",
                     help="a node parameter, e.g. -p num_grasps:=20 (repeatable)")
     ap.add_argument("--json", type=Path, help="write the report here ('-' for stdout)")
@@ -276,7 +276,8 @@ def main(argv: list[str] | None = None) -> int:
             "points_per_cloud": args.points, "node_params": args.param,
             "clouds_sent": clouds_sent[0], "prompts_sent": len(load_prompts),
             "results": {"ok": ok, "superseded": superseded, "failed": len(outcomes) - ok - superseded,
-                        "unanswered": len(load_prompts) - len(outcomes)},
+                        "unanswered": len(load_prompts) - len(outcomes),
+                        "unanswered_prompts": [p for p in load_prompts if p not in client.results][:20]},
             "all_answered": len(outcomes) == len(load_prompts),
             "crashed": crashed,
             "rss_mb": {**rss, "growth": None if rss["start"] is None or rss["end"] is None
