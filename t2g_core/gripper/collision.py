@@ -11,6 +11,8 @@ solid holds no surface points).
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import torch
 
@@ -67,17 +69,29 @@ def collision_free_local(local: np.ndarray, poses: np.ndarray, widths: np.ndarra
         free &= ~inside.any(-1)
     if field is None or not free.any():
         return free
-    samples = np.concatenate([_box_samples(boxes[:, 0], FINGER_SAMPLES), _box_samples(boxes[:, 1], FINGER_SAMPLES),
-                              _box_samples(boxes[:, 2], PALM_SAMPLES)], axis=1)       # (G, S, 3) grasp frame
-    world = np.matmul(samples, rot.transpose(0, 2, 1)) + origin[:, None]
+    rot, origin, boxes = rot[free], origin[free], boxes[free]
+    world = np.concatenate([_box_samples(boxes[:, 0], rot, origin, FINGER_SAMPLES),
+                            _box_samples(boxes[:, 1], rot, origin, FINGER_SAMPLES),
+                            _box_samples(boxes[:, 2], rot, origin, PALM_SAMPLES)], axis=1)  # (F, S, 3)
     with torch.no_grad():
-        sdf = field.query(torch.as_tensor(world[free], dtype=field.grid.dtype, device=field.grid.device),
+        sdf = field.query(torch.as_tensor(world, dtype=field.grid.dtype, device=field.grid.device),
                           channels=(SDF,))[..., 0]
     free[free] = (sdf >= -INSIDE_TOLERANCE_M).all(-1).cpu().numpy()
     return free
 
 
-def _box_samples(boxes: np.ndarray, counts: tuple[int, int, int]) -> np.ndarray:
-    """(G, S, 3) grid samples over boxes (G, 2, 3), ``counts`` per axis, corners included."""
-    u = np.stack(np.meshgrid(*[np.linspace(0.0, 1.0, c) for c in counts], indexing="ij"), -1).reshape(-1, 3)
-    return boxes[:, None, 0] + u[None] * (boxes[:, None, 1] - boxes[:, None, 0])
+def _box_samples(boxes: np.ndarray, rot: np.ndarray, origin: np.ndarray, counts: tuple[int, int, int]) -> np.ndarray:
+    """(G, S, 3) m: grid samples over boxes (G, 2, 3) of the grasp frames (rotations (G, 3, 3),
+    origins (G, 3)), ``counts`` per axis, corners included, in the frame the poses are given in.
+    A box's samples are its corner plus the unit grid times its edges, so all frames' samples come
+    from one product with the shared grid."""
+    lo, hi = boxes[:, 0], boxes[:, 1]
+    corner = origin + np.einsum("gij,gj->gi", rot, lo)
+    edges = rot * (hi - lo)[:, None, :]                                  # column j: the box's edge j
+    return corner[:, None] + np.einsum("sj,gij->gsi", _unit_grid(counts), edges, optimize=True)
+
+
+@functools.lru_cache(maxsize=4)
+def _unit_grid(counts: tuple[int, int, int]) -> np.ndarray:
+    """(S, 3) points of a ``counts`` grid over the unit cube, corners included."""
+    return np.stack(np.meshgrid(*[np.linspace(0.0, 1.0, c) for c in counts], indexing="ij"), -1).reshape(-1, 3)
