@@ -23,7 +23,7 @@ import numpy as np
 from visualization_msgs.msg import Marker, MarkerArray
 
 from msg_adapters.cdr import from_cdr
-from msg_adapters.marker_cdr import MARKER_FIELDS, CdrWriter, write_marker
+from msg_adapters.marker_cdr import MARKER_FIELDS, CdrWriter, marker_stamp, write_marker
 from t2g_core.errors import InputError
 from t2g_core.grasp_set import GraspSet
 
@@ -93,7 +93,7 @@ def grasp_markers_cdr(
     frame, or None for no object marker; part_mask: (N,) bool, True on the
     prompted part (orange; the rest grey), or None for a grey cloud.
     """
-    stamp = (int(header.stamp.sec), int(header.stamp.nanosec), str(header.frame_id))
+    stamp = marker_stamp(header)
     colors = grasp_colors(grasps, color_by)
     w = CdrWriter()
     w.pack("I", 1 + len(grasps) + (cloud is not None))

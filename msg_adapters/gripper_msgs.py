@@ -18,12 +18,11 @@ from __future__ import annotations
 
 import numpy as np
 from geometry_msgs.msg import Pose, PoseArray
-from scipy.spatial.transform import Rotation
 from std_msgs.msg import Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from msg_adapters.cdr import from_cdr
-from msg_adapters.marker_cdr import CdrWriter, write_marker
+from msg_adapters.marker_cdr import CdrWriter, marker_stamp, write_marker
 from t2g_core.grasp_set import GraspSet
 from t2g_core.gripper import GripperConfig, GripperGrasps
 from t2g_core.gripper.shape import gripper_parts
@@ -61,17 +60,17 @@ def gripper_markers_cdr(grasps: GraspSet, header: Header, config: GripperConfig 
     """Raw CDR of the MarkerArray of the valid gripper grasps (see the module docstring); publishers
     and bags take the bytes as they are."""
     grip, ranks = _valid(grasps)
-    stamp = (int(header.stamp.sec), int(header.stamp.nanosec), str(header.frame_id))
-    quats = Rotation.from_matrix(grip.poses[ranks, :3, :3]).as_quat() if len(ranks) else np.zeros((0, 4))
+    stamp = marker_stamp(header)
+    _, quats = grip.positions_quaternions()
     w = CdrWriter()
     w.pack("I", 1 + 3 * len(ranks))
     write_marker(w, stamp, ns="gripper", marker_id=0, marker_type=Marker.ARROW, action=Marker.DELETEALL,
                  scale=(0.0, 0.0, 0.0), color=(0.0, 0.0, 0.0, 0.0))
-    for r, quat in zip(ranks, quats):
+    for r in ranks:
         pose = grip.poses[r]
         for k, (centre, size) in enumerate(gripper_parts(float(grip.widths[r]), config)):
             write_marker(w, stamp, ns="gripper", marker_id=3 * int(r) + k, marker_type=Marker.CUBE,
-                         action=Marker.ADD, pose=(*(pose[:3, 3] + pose[:3, :3] @ centre), *quat),
+                         action=Marker.ADD, pose=(*(pose[:3, 3] + pose[:3, :3] @ centre), *quats[r]),
                          scale=tuple(float(v) for v in size), color=PALM_RGBA if k == 2 else FINGER_RGBA)
     return bytes(w.buf)
 

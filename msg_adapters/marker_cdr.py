@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["IDENTITY_POSE", "MARKER_FIELDS", "CdrWriter", "write_marker"]
+__all__ = ["IDENTITY_POSE", "MARKER_FIELDS", "CdrWriter", "marker_stamp", "write_marker"]
 
 #: The fields of visualization_msgs/Marker the writer emits, in CDR order.
 MARKER_FIELDS = (
@@ -87,3 +87,8 @@ def write_marker(
     w.string("")  # mesh_file: filename, data
     w.pack("I", 0)
     w.pack("?", False)  # mesh_use_embedded_materials
+
+
+def marker_stamp(header: Any) -> tuple[int, int, str]:
+    """(sec, nanosec, frame_id) of a std_msgs/Header, as ``write_marker`` takes it."""
+    return int(header.stamp.sec), int(header.stamp.nanosec), str(header.frame_id)

@@ -120,11 +120,10 @@ class Client:
     def _on_status(self, msg: DiagnosticArray) -> None:
         for st in msg.status:
             values = {kv.key: kv.value for kv in st.values}
-            if values.get("request_id") and values.get("latency_s"):
-                with self.lock:
+            with self.lock:
+                if values.get("request_id") and values.get("latency_s"):
                     self.node_latency[values["request_id"]] = float(values["latency_s"])
-            if values.get("max_callback_delay_ms"):
-                with self.lock:
+                if values.get("max_callback_delay_ms"):
                     self.delays_ms.append(float(values["max_callback_delay_ms"]))
 
     def wait_matched(self, timeout: float = 60.0) -> None:
@@ -267,6 +266,7 @@ def main(argv: list[str] | None = None) -> int:
 
         with client.lock:
             outcomes = [client.results[p][1] for p in load_prompts if p in client.results]
+            unanswered = [p for p in load_prompts if p not in client.results]
             delays = list(client.delays_ms)
         max_delay = max(delays, default=0.0)
         superseded = sum(r["error"] == "superseded by a newer prompt" for r in outcomes)
@@ -276,8 +276,7 @@ def main(argv: list[str] | None = None) -> int:
             "points_per_cloud": args.points, "node_params": args.param,
             "clouds_sent": clouds_sent[0], "prompts_sent": len(load_prompts),
             "results": {"ok": ok, "superseded": superseded, "failed": len(outcomes) - ok - superseded,
-                        "unanswered": len(load_prompts) - len(outcomes),
-                        "unanswered_prompts": [p for p in load_prompts if p not in client.results][:20]},
+                        "unanswered": len(unanswered), "unanswered_prompts": unanswered[:20]},
             "all_answered": len(outcomes) == len(load_prompts),
             "crashed": crashed,
             "rss_mb": {**rss, "growth": None if rss["start"] is None or rss["end"] is None
