@@ -19,6 +19,11 @@ Rules, in order:
   verb ("handle the knife", "pump some soap", "that you grip") and names nothing; a negated part is skipped, and when
   the category has exactly one part left, that one is meant ("not by the
   handle" of a mug: the body).
+- A part right after a relation ("under the lid", "between the bowl and the
+  foot") is a landmark, not the part to hold. When no other
+  part is named, the landmark gives the part: the other part of a two-part
+  object, else the neighbour in the category's top-to-bottom order ("the
+  thin bit under the lid" of a bottle: its neck).
 """
 from __future__ import annotations
 
@@ -58,6 +63,7 @@ class Mention:
     negated: bool
     destination: bool
     verb_use: bool
+    relation: str | None = None  # a landmark: "below", "above" or "between" (vocabulary relation_words)
 
 
 def find_mentions(tokens: list[Token], vocab: Vocabulary) -> list[Mention]:
@@ -65,7 +71,7 @@ def find_mentions(tokens: list[Token], vocab: Vocabulary) -> list[Mention]:
     raw = [t.word for t in tokens]
     dets = set(vocab.determiners)
     verb_before = set(vocab.verb_before)
-    out = []
+    out: list[Mention] = []
     for m in vocab.matcher.find(tokens):
         cats = tuple(s.key for s in m.payloads if s.kind == "category")
         parts = tuple(s for s in m.payloads if s.kind == "part")
@@ -82,9 +88,30 @@ def find_mentions(tokens: list[Token], vocab: Vocabulary) -> list[Mention]:
                 negated=is_negated(raw, m.start, vocab, WINDOW if parts else CATEGORY_NEGATION_WINDOW),
                 destination=any(w in vocab.destination_words for w in before),
                 verb_use=m.end - m.start == 1 and (prev in verb_before or (nxt in dets and prev not in dets)),
+                relation=relation_before(tokens, m.start, vocab, out[-1] if out else None) if parts else None,
             )
         )
     return out
+
+
+def relation_before(tokens: list[Token], start: int, vocab: Vocabulary, previous: Mention | None) -> str | None:
+    """The relation kind whose words end right before ``start`` (determiners may come between), or
+    None; "and" continues a "between" of the ``previous`` mention ("between the bowl and the foot")."""
+    raw = [t.word for t in tokens]
+    j = start
+    while j > 0 and raw[j - 1] in vocab.determiners and not tokens[j].boundary:
+        j -= 1
+    if j > 0 and raw[j - 1] == "and" and previous is not None and previous.relation == "between":
+        return "between"
+    for kind, phrases in vocab.relation_words.items():
+        for ws in phrases:
+            i = j - len(ws)
+            if i < 0 or tuple(raw[i:j]) != ws or any(t.boundary for t in tokens[i + 1 : start + 1]):
+                continue
+            if kind in ("below", "above") and i > 0 and tokens[i - 1].stem in vocab.contact_words:
+                return None  # "fingers under the handle": the hand goes on it
+            return kind
+    return None
 
 
 def is_negated(raw: list[str], start: int, vocab: Vocabulary, window: int = WINDOW) -> bool:
@@ -138,6 +165,7 @@ class PartChoice:
     candidates: tuple[str, ...]  # when ambiguous
     negated: tuple[str, ...]  # part keys the text excludes
     foreign: tuple[str, ...]  # part words that are no part of the category
+    landmarks: tuple[tuple[str, str], ...] = ()  # (relation, part key) the part was read from
 
 
 def choose_part(
@@ -147,6 +175,7 @@ def choose_part(
     candidates: tuple[str, ...] = ()
     negated: list[str] = []
     foreign: list[str] = []
+    landmarks: list[tuple[str, str]] = []
     for m in mentions:
         if m is skip or not m.parts or m.verb_use:
             continue
@@ -157,14 +186,51 @@ def choose_part(
         if m.negated:
             negated.extend(keys)
             continue
+        if m.relation is not None:
+            if len(keys) == 1:
+                landmarks.append((m.relation, keys[0]))
+            continue
         if len(keys) == 1:
             return PartChoice(keys[0], m, (), tuple(negated), tuple(foreign))
         candidates = candidates or keys
+    if not candidates and landmarks and category is not None:
+        near = part_beside(landmarks, vocab.parts[category], vocab.part_order.get(category))
+        if near is not None and near not in negated:
+            return PartChoice(near, None, (), tuple(negated), tuple(foreign), tuple(landmarks))
     if not candidates and negated and category is not None:
         left = [p for p in vocab.parts[category] if p not in negated]
         if len(left) == 1:
             return PartChoice(left[0], None, (), tuple(negated), tuple(foreign))
     return PartChoice(None, None, candidates, tuple(negated), tuple(foreign))
+
+
+def part_beside(landmarks: list[tuple[str, str]], parts: tuple[str, ...], order: tuple[str, ...] | None) -> str | None:
+    """The part that (relation, part) landmarks point to, or None when they leave it open.
+
+    Two parts: the one that is no landmark. More: by ``order`` (top to bottom) the part right below
+    ("below") or above ("above") the landmark, or the one part between two landmarks ("between");
+    every landmark must agree.
+    """
+    named = {p for _, p in landmarks}
+    if len(parts) == 2:
+        left = [p for p in parts if p not in named]
+        return left[0] if len(left) == 1 else None
+    if order is None:
+        return None
+    pos = {p: i for i, p in enumerate(order)}
+    answers: set[str] = set()
+    between = sorted(pos[p] for r, p in landmarks if r == "between")
+    if len(between) == 1 or (len(between) == 2 and between[1] - between[0] != 2) or len(between) > 2:
+        return None
+    if len(between) == 2:
+        answers.add(order[between[0] + 1])
+    for relation, p in landmarks:
+        i = pos[p]
+        if relation == "below":
+            answers.add(order[i + 1] if i + 1 < len(order) else "")
+        elif relation == "above":
+            answers.add(order[i - 1] if i > 0 else "")
+    return answers.pop() if len(answers) == 1 and "" not in answers else None
 
 
 def parse_prompt(
@@ -204,6 +270,8 @@ def parse_prompt(
     choice = choose_part(mentions, category, vocab, skip=None if cat_m is None or is_compound(cat_m) else cat_m)
     if choice.mention is not None:
         matched["part"] = choice.mention.words
+    if choice.landmarks:
+        matched["landmarks"] = [f"{relation} {part}" for relation, part in choice.landmarks]
     if choice.candidates:
         matched["part_candidates"] = list(choice.candidates)
     if choice.negated:

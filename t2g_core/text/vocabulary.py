@@ -16,7 +16,7 @@ import yaml
 
 from t2g_core.domain import taxonomy
 from t2g_core.errors import InputError
-from t2g_core.text.normalize import stem_phrase
+from t2g_core.text.normalize import stem_phrase, stem_word
 from t2g_core.text.phrase_match import PhraseMatcher
 
 KnownParts = Mapping[str, "tuple[str, ...] | list[str]"]
@@ -48,6 +48,9 @@ class Vocabulary:
     negation_words: tuple[str, ...]
     determiners: tuple[str, ...]
     verb_before: tuple[str, ...]
+    relation_words: dict[str, tuple[tuple[str, ...], ...]]  # kind (below, above, between) -> word lists
+    contact_words: frozenset[str]  # stems of hand words: "fingers under the handle" puts them on it
+    part_order: dict[str, tuple[str, ...]]  # category key -> its parts from top to bottom (3+ parts)
     matcher: PhraseMatcher[Sense]
 
     def display(self, key: str) -> str:
@@ -149,6 +152,11 @@ def _build(parts_items: tuple[tuple[str, tuple[str, ...]], ...]) -> Vocabulary:
         negation_words=tuple(data["negation_words"]),
         determiners=tuple(data["determiners"]),
         verb_before=tuple(data["verb_before"]),
+        relation_words={kind: tuple(tuple(ph.split()) for ph in phrases)
+                        for kind, phrases in data["relation_words"].items()},
+        contact_words=frozenset(stem_word(w) for w in data["contact_words"]),
+        part_order={c: tuple(order) for c, order in data["part_order"].items()
+                    if c in parts and set(order) == set(parts[c])},
         matcher=matcher,
     )
 

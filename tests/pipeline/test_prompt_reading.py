@@ -9,7 +9,9 @@ from t2g_core.domain.taxonomy import CATEGORIES
 from t2g_core.errors import InputError
 from t2g_core.text.part_meaning import PartMeaning, part_descriptions, reference_sentence
 
-DEV = yaml.safe_load((Path(__file__).parents[1] / "assets" / "parser_dev_prompts.yaml").read_text())
+ASSETS = Path(__file__).parents[1] / "assets"
+DEV = yaml.safe_load((ASSETS / "parser_dev_prompts.yaml").read_text())
+CHECK = yaml.safe_load((ASSETS / "parser_check_prompts.yaml").read_text())
 
 
 def test_every_part_of_every_category_has_descriptions():
@@ -30,8 +32,10 @@ def test_a_described_part_is_read_and_an_unknown_one_is_refused(pipe):
         pipe.read_prompt("hold it where the coffee is")  # no object named: the part is not guessed
 
 
-def test_development_phrasings_are_read_right_and_parts_an_object_lacks_are_refused(pipe):
-    cases = [(c, p, text) for c, parts in DEV["parts"].items() for p, texts in parts.items() for text in texts]
+def _read(pipe, phrasings: dict) -> tuple[int, int, int]:
+    """(right, wrong, total) of reading a development set's part phrasings; each of its no_part
+    phrasings must be refused."""
+    cases = [(c, p, text) for c, parts in phrasings["parts"].items() for p, texts in parts.items() for text in texts]
     right = wrong = 0
     for category, part, text in cases:
         try:
@@ -39,13 +43,26 @@ def test_development_phrasings_are_read_right_and_parts_an_object_lacks_are_refu
         except InputError:
             continue
         right, wrong = right + (got == (category, part)), wrong + (got != (category, part))
-    # The first vocabulary alone read 54.5 % of these right (85 of 156) and 5 wrong; with the
-    # meaning match 81.4 %, with the part words added since 91.7 % (143) and 4 wrong.
-    assert right >= 0.9 * len(cases) and wrong <= 4, (right, wrong, len(cases))
-    for category, texts in DEV["no_part"].items():
+    for category, texts in phrasings["no_part"].items():
         for text in texts:
-            with pytest.raises(InputError, match="names no part"):
+            with pytest.raises(InputError, match="names no part|has no"):
                 pipe.read_prompt(text)
+    return right, wrong, len(cases)
+
+
+def test_development_phrasings_are_read_right_and_parts_an_object_lacks_are_refused(pipe):
+    right, wrong, total = _read(pipe, DEV)
+    # The first vocabulary alone read 54.5 % of these right (85 of 156) and 5 wrong; with the
+    # meaning match 81.4 %, with the part words added since 91.7 % (143) and 4 wrong; with
+    # landmarks ("under the lid") and more part descriptions 93.6 % (146) and 3 wrong.
+    assert right >= 0.93 * total and wrong <= 3, (right, wrong, total)
+
+
+def test_second_development_phrasings_are_read_right(pipe):
+    right, wrong, total = _read(pipe, CHECK)
+    # Written after the reader was tuned on the first set: 80.8 % right (105 of 130), 13 wrong;
+    # with landmarks 83.1 % and 10 wrong; with the part descriptions written since 90.0 %, 7 wrong.
+    assert right >= 0.9 * total and wrong <= 7, (right, wrong, total)
 
 
 def _unit(v):

@@ -87,3 +87,42 @@ def test_bad_hint_and_known_parts_raise_input_error():
         parse_prompt("grasp it", known_parts={"Tea Pot": ("spout",)})
     with pytest.raises(InputError, match="known_parts"):
         parse_prompt("grasp it", known_parts={"teapot": "spout"})
+
+
+@pytest.mark.parametrize(
+    "text, part, landmarks",
+    [
+        ("hold the bottle by the thin bit under the lid", "neck", ["below cap"]),
+        ("grab the bottle just below the cap", "neck", ["below cap"]),
+        ("grab the bottle below the neck", "body", ["below neck"]),
+        ("hold the bottle above the neck", "cap", ["above neck"]),
+        ("take the bottle by the part between the body and the cap", "neck", ["between body", "between cap"]),
+        ("grab the wine glass between the bowl and the foot", "stem", ["between bowl", "between base"]),
+        ("hold the wine glass above the base", "stem", ["above base"]),
+        ("hold the knife below the blade", "handle", ["below blade"]),
+    ],
+)
+def test_a_part_after_a_relation_is_a_landmark_that_gives_the_part(text, part, landmarks):
+    parsed = parse_prompt(text)
+    assert parsed.part == part and parsed.matched["landmarks"] == landmarks
+
+
+@pytest.mark.parametrize(
+    "text, part",
+    [
+        ("hold the bottle by the neck under the cap", "neck"),      # a part named outright wins
+        ("put your fingers under the handle of the mug", "handle"),  # the hand goes on the part
+        ("hold the knife by the handle, not below the blade", "handle"),
+        ("pinch the screwdriver near the tip", "shaft"),              # "near" is no relation
+        ("hold the bottle below the cap, under the neck", None),     # two landmarks that disagree
+        ("hold the wine glass between the bowl and the stem", None),  # nothing lies between them
+        ("grab the bottle between the neck", None),                  # one side of a between
+    ],
+)
+def test_relations_that_give_no_part_or_do_not_apply(text, part):
+    assert parse_prompt(text).part == part
+
+
+def test_a_landmark_without_an_object_gives_no_part():
+    parsed = parse_prompt("hold it just below the cap")
+    assert parsed.category is None and parsed.part is None

@@ -93,10 +93,32 @@ destination_words: [into, onto]
 
 # A part or category named within a few words after these is excluded
 # ("not by the blade").
-negation_words: [not, never, avoid, without, except, dont, instead of, rather than, other than, away from, apart from]
+negation_words: [not, never, avoid, without, except, dont, instead of, rather than, other than, away from, apart from,
+  far from]
 
 # A single-word part name after a word of "verb_before" or before a
 # determiner is a verb ("that you grip", "handle the knife").
 verb_before: [you, to, i, we, they, please, will, can, could, should, must, would, dont]
 # A single-word part name followed by one of these is a verb ("handle the knife").
 determiners: [the, a, an, it, this, that, these, those, my, your, his, her, their, our, them, him, me, some, any]
+
+# A part named right after one of these words (determiners may come between)
+# is a landmark, not the part to hold: "the thin bit under the lid" of a
+# bottle is its neck. Kinds: below, above, between (with "and" before the
+# second part). "Near" is no such word: "near the tip" of a screwdriver is on
+# its shaft, the part that has the tip.
+relation_words:
+  below: [below, under, underneath, beneath, lower than]
+  above: [above, higher than]
+  between: [between, in between]
+# Words for the hand: "below" or "above" right after one of them says where
+# the hand goes on the part ("fingers under the handle"), so that part is no
+# landmark.
+contact_words: [hand, finger, thumb, palm, fingertip, knuckle]
+
+# The parts of a category from its top to its bottom as it stands in use, for
+# the categories of three or more parts: "below the cap" of a bottle is its
+# neck. (A two-part object's landmark leaves the other part.)
+part_order:
+  bottle: [cap, neck, body]
+  wine_glass: [bowl, stem, base]
