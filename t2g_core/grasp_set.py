@@ -83,8 +83,8 @@ class GraspSet:
 
         Each grasp: rank, pose [48], betas [10], transl [3] (m), fingers [5],
         wrist_pose {position [3] m, orientation_xyzw [4]}, scores {...} and, when the set has
-        gripper grasps, gripper {valid, status, width (m), pose {position [3] m,
-        orientation_xyzw [4]}} (``t2g_core.gripper``'s convention). Meshes are left out (they
+        gripper grasps, gripper {valid, status, width (m), part_confidence (0..1 or null),
+        pose {position [3] m, orientation_xyzw [4]}} (``t2g_core.gripper``'s convention). Meshes are left out (they
         are large); non-finite numbers become null.
         """
         positions, quats = self.wrist_poses()
@@ -103,6 +103,8 @@ class GraspSet:
                 grasp["gripper"] = {
                     "valid": bool(self.gripper.valid[g]), "status": str(self.gripper.status[g]),
                     "width": json_value(float(self.gripper.widths[g])),
+                    "part_confidence": None if self.gripper.part_confidence is None
+                    else json_value(float(self.gripper.part_confidence[g])),
                     "pose": {"position": _floats(g_pos[g]), "orientation_xyzw": _floats(g_quat[g])}
                     if np.isfinite(self.gripper.poses[g]).all() else None,
                 }

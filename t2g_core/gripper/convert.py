@@ -182,7 +182,8 @@ def _span(local: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray
 
 def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray, point_labels: np.ndarray,
                    part_names: tuple[str, ...], part: str, field: ObjectField | None = None,
-                   config: GripperConfig = GripperConfig()) -> GripperGrasps:
+                   config: GripperConfig = GripperConfig(),
+                   part_probability: np.ndarray | None = None) -> GripperGrasps:
     """One gripper grasp per hand grasp (vertices (G, V, 3), joints (G, 21, 3) m) on a labelled cloud
     (points (N, 3) m, point_labels (N,) into part_names); ``part`` is the part the prompt named.
 
@@ -196,7 +197,9 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     when none of those is either, the unturned candidate is returned with the reason. A working
     candidate whose closing line passes farther than ``config.lever_fallback`` from the cloud's
     centroid gives way to the first working part-normal one, when that one's line passes at most
-    ``LEVER_GAIN`` as far. Same order as the input.
+    ``LEVER_GAIN`` as far. Same order as the input. With ``part_probability`` (N,), the
+    segmenter's probability of ``part`` at each point, each grasp gets its ``part_confidence``
+    (``closing_confidence``).
     """
     pts = np.asarray(points, dtype=np.float64)
     labels = np.asarray(point_labels)
@@ -243,7 +246,24 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     elif len(idx):
         code[idx] = 3  # the segmenter found no point of the named part
     status = np.asarray(STATUSES_BY_CODE, dtype=object)[code]
-    return GripperGrasps(poses=poses, widths=widths, valid=status == "ok", status=status, on_part=on_part)
+    confidence = None if part_probability is None else closing_confidence(poses, tree, part_probability)
+    return GripperGrasps(poses=poses, widths=widths, valid=status == "ok", status=status, on_part=on_part,
+                         part_confidence=confidence)
+
+
+CONFIDENCE_POINTS = 8  # cloud points around a closing point whose part probability is averaged
+
+
+def closing_confidence(poses: np.ndarray, tree: cKDTree, part_probability: np.ndarray) -> np.ndarray:
+    """(G,) mean of ``part_probability`` (N,) over the ``CONFIDENCE_POINTS`` cloud points (the tree's)
+    nearest each pose's origin (poses (G, 4, 4) m); NaN where the pose is NaN."""
+    out = np.full(len(poses), np.nan)
+    ok = np.isfinite(poses[:, :3, 3]).all(1)
+    if ok.any():
+        k = min(CONFIDENCE_POINTS, tree.n)
+        near = tree.query(poses[ok, :3, 3], k=k)[1].reshape(int(ok.sum()), k)
+        out[ok] = np.asarray(part_probability, np.float64)[near].mean(1)
+    return out
 
 
 STATUSES_BY_CODE = ("no_contact", "no_contact", "too_wide", "off_part", "collision", "ok")

@@ -20,6 +20,9 @@ class GripperGrasps:
     pair exists). widths: (G,) m between the finger pads at the grasp (contact distance plus
     margin). valid: (G,) bool, the grasp is executable (``status == "ok"``). status: (G,) str
     objects, one of ``STATUSES``. on_part: (G,) bool, the closing point lies on the named part.
+    part_confidence: (G,) in [0, 1], the segmenter's mean probability of the named part at the
+    cloud points nearest the closing point (NaN where no pose), or None when it was not given: an
+    ``ok`` grasp on a part the segmenter was unsure of has a low one.
     """
 
     poses: np.ndarray
@@ -27,6 +30,7 @@ class GripperGrasps:
     valid: np.ndarray
     status: np.ndarray
     on_part: np.ndarray
+    part_confidence: np.ndarray | None = None
 
     def __len__(self) -> int:
         return int(self.widths.shape[0])
@@ -34,7 +38,8 @@ class GripperGrasps:
     def take(self, index) -> "GripperGrasps":
         """The grasps at ``index`` (a slice, indices or a mask) as a new set."""
         return GripperGrasps(self.poses[index], self.widths[index], self.valid[index], self.status[index],
-                             self.on_part[index])
+                             self.on_part[index],
+                             None if self.part_confidence is None else self.part_confidence[index])
 
     def positions_quaternions(self) -> tuple[np.ndarray, np.ndarray]:
         """Origins (G, 3) m and orientations (G, 4) as unit quaternions x, y, z, w (NaN where no pose)."""

@@ -3,7 +3,10 @@
 Contact: object points within ``CONTACT_M`` of a hand vertex. Each contact
 point carries the part label the segmenter gave it, and the grasp's
 ``contact_part`` is the part with the most contact points (the rule that
-labels the training grasps). The ranking key is documented in ``rank_key``.
+labels the training grasps); its ``part_confidence`` is the segmenter's mean
+probability of the named part over its contact points, so a client can tell a
+grasp on a surely found part from one on a doubtful one. The ranking key is
+documented in ``rank_key``.
 """
 from __future__ import annotations
 
@@ -27,13 +30,17 @@ def score_grasps(
     part_names: tuple[str, ...],
     target_part: str,
     field: ObjectField,
+    part_probability: np.ndarray | None = None,
 ) -> dict[str, np.ndarray]:
     """Scores of G grasps; vertices (G, V, 3) m, points (N, 3) m with labels (N,) into part_names.
 
     Returns arrays (G,): penetration_cm (deepest hand vertex inside the object
     field), tip_distance_cm (mean over used fingers of the closest tip vertex
     to the surface), contact_points, on_part_share (share of contact points on
-    the named part), contact_part (str: the part touched most, or "none"), score.
+    the named part), contact_part (str: the part touched most, or "none"), score;
+    with ``part_probability`` (N,), the segmenter's probability that each point
+    lies on the named part, also part_confidence (its mean over the contact
+    points; 0 without contact).
     """
     with torch.no_grad():
         vals = field.query(vertices)
@@ -43,13 +50,14 @@ def score_grasps(
     use = np.asarray(fingers, dtype=np.float64)
     tip_cm = (tips * use).sum(1) / np.maximum(use.sum(1), 1.0) * 100.0
 
-    counts = contact_counts(vertices.detach().cpu().numpy(), points, point_labels, len(part_names))
+    grasp_of, point_of = contact_pairs(vertices.detach().cpu().numpy(), points)
+    counts = _count(grasp_of, point_labels[point_of], len(sdf), len(part_names))
     total = counts.sum(1)
     target = part_names.index(target_part)
     share = np.where(total > 0, counts[:, target] / np.maximum(total, 1), 0.0)
     contact_part = np.array([part_names[i] if t > 0 else NO_CONTACT for i, t in zip(counts.argmax(1), total)],
                             dtype=object)
-    return {
+    out = {
         "penetration_cm": pen_cm,
         "tip_distance_cm": tip_cm,
         "contact_points": total,
@@ -57,16 +65,33 @@ def score_grasps(
         "contact_part": contact_part,
         "score": rank_key(share, pen_cm, tip_cm),
     }
+    if part_probability is not None:
+        summed = np.bincount(grasp_of, weights=np.asarray(part_probability, np.float64)[point_of],
+                             minlength=len(total))
+        out["part_confidence"] = np.where(total > 0, summed / np.maximum(total, 1), 0.0)
+    return out
+
+
+def contact_pairs(vertices: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(grasp, point) index pairs, each once: the cloud points (N, 3) m within ``CONTACT_M`` of any
+    vertex of each grasp (vertices (G, V, 3) m), as two (K,) int arrays sorted by grasp."""
+    v_count = vertices.shape[1]
+    near = cKDTree(vertices.reshape(-1, 3)).sparse_distance_matrix(cKDTree(points), CONTACT_M, output_type="ndarray")
+    touched = np.unique((near["i"] // v_count) * len(points) + near["j"])
+    return touched // len(points), touched % len(points)
 
 
 def contact_counts(vertices: np.ndarray, points: np.ndarray, point_labels: np.ndarray, num_parts: int) -> np.ndarray:
     """(G, num_parts) int: per grasp (vertices (G, V, 3) m), the cloud points (N, 3) m within
     ``CONTACT_M`` of any of its vertices, counted by their label (point_labels (N,) in 0..num_parts-1)."""
-    g_count, v_count = vertices.shape[:2]
-    near = cKDTree(vertices.reshape(-1, 3)).sparse_distance_matrix(cKDTree(points), CONTACT_M, output_type="ndarray")
-    touched = np.unique((near["i"] // v_count) * len(points) + near["j"])  # (grasp, point) pairs, once each
+    grasp_of, point_of = contact_pairs(vertices, points)
+    return _count(grasp_of, point_labels[point_of], vertices.shape[0], num_parts)
+
+
+def _count(grasp_of: np.ndarray, label_of: np.ndarray, g_count: int, num_parts: int) -> np.ndarray:
+    """(G, num_parts) int: contact pairs counted per grasp and label."""
     counts = np.zeros((g_count, num_parts), dtype=np.int64)
-    np.add.at(counts, (touched // len(points), point_labels[touched % len(points)]), 1)
+    np.add.at(counts, (grasp_of, label_of), 1)
     return counts
 
 

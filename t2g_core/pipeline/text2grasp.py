@@ -240,7 +240,7 @@ class Text2Grasp:
             g = {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(vec).items()}
             clock.lap("diffusion")
         finally:
-            labels, part_names, field = side.result()  # also re-raises its errors
+            labels, part_names, field, part_prob = side.result()  # also re-raises its errors
         clock.lap("wait")
         timings.update(side_timings)
 
@@ -250,12 +250,13 @@ class Text2Grasp:
         with torch.no_grad():
             out = self.hand(res.pose, res.betas, res.transl)
         fingers = g["fingers"].cpu().numpy().astype(np.int8)
-        scores = score_grasps(out.vertices, self.hand.tip_vertex_ids, fingers, sub, labels, part_names, part, field)
+        scores = score_grasps(out.vertices, self.hand.tip_vertex_ids, fingers, sub, labels, part_names, part, field,
+                              part_probability=part_prob)
         order = np.argsort(-scores["score"], kind="stable")[:num]  # the best num of the candidates
         clock.lap("score")
         gripper = None if self.config.gripper is None else gripper_grasps(
             out.vertices.cpu().numpy()[order], out.joints.cpu().numpy()[order], sub, labels, part_names, part,
-            field, self.config.gripper)
+            field, self.config.gripper, part_probability=part_prob)
         clock.lap("gripper")
         timings["total"] = time.perf_counter() - start  # wall time: segment and field overlap diffusion
         o = torch.as_tensor(order, device=self.device)
@@ -268,15 +269,16 @@ class Text2Grasp:
         )
 
     def _part_field(self, sub, prompt, category, part, parts, seed, timings: dict[str, float]):
-        """Labels and part names of ``sub`` (``_segment``) and the object field of the named part."""
+        """Labels, part names and the named part's probability of ``sub`` (``_segment``) and the object
+        field of the named part."""
         with _intra_op_threads(self.config.num_threads):  # the setting is per thread
             clock = _Clock(timings)
-            labels, part_names = self._segment(sub, prompt, category, part, parts, seed)
+            labels, part_names, prob = self._segment(sub, prompt, category, part, parts, seed)
             clock.lap("segment")
             field = build_object_field(sub, labels == part_names.index(part), device=self.device,
                                        point_radius=self.config.field_point_radius)
             clock.lap("field")
-        return labels, part_names, field
+        return labels, part_names, field, prob
 
     def _network_prompt(self, prompt: str, category: str | None, part: str, canonical: bool | None) -> str:
         """What the networks read: the template prompt of (category, part) when ``canonical`` (None:
@@ -327,8 +329,9 @@ class Text2Grasp:
             return cat, parsed.part, parts
         return None, parsed.part, (parsed.part,)
 
-    def _segment(self, sub, prompt, category, part, parts, seed) -> tuple[np.ndarray, tuple[str, ...]]:
-        """Labels (n,) of the subsampled cloud: index into part_names, from TextSegNet.
+    def _segment(self, sub, prompt, category, part, parts, seed) -> tuple[np.ndarray, tuple[str, ...], np.ndarray]:
+        """Labels (n,) of the subsampled cloud (index into part_names), the part names and the
+        probability (n,) that each point lies on the named part, from TextSegNet.
 
         Known category: each point takes the part whose prompt the segmenter rates
         highest. When that leaves the named part fewer than ``min_part_points``
@@ -345,7 +348,7 @@ class Text2Grasp:
                 raise InputError(f"the segmenter finds no {PART_DISPLAY.get(part, part)} on this cloud "
                                  f"(fewer than {self.config.min_part_points} of {len(sub)} points); check the "
                                  f"object and the prompt")
-            return labels, names
+            return labels, names, prob
         probs = segment_parts(self.segnet, self.text_encoder, sub,
                               [prompt if p == part else template_prompt(category, p) for p in parts], seed=seed)
         labels = probs.argmax(0).astype(np.int64)
@@ -353,7 +356,7 @@ class Text2Grasp:
         if int((labels == target).sum()) < self.config.min_part_points:
             keep = max(self.config.min_part_points, int(self.config.part_fallback_share * len(sub)))
             labels[np.argsort(-probs[target], kind="stable")[:keep]] = target
-        return labels, parts
+        return labels, parts, probs[target]
 
 
 @dataclass

@@ -89,6 +89,22 @@ def test_closing_point_off_the_named_part(box_points):
     assert grip.status.tolist() == ["off_part"] and not grip.on_part[0]
 
 
+def test_part_confidence_is_the_part_probability_around_the_closing_point(box_points):
+    from t2g_core.gripper.convert import CONFIDENCE_POINTS
+
+    verts, joints = pinch(THUMB, FINGERS)
+    labels = np.zeros(len(box_points), np.int64)
+    prob = np.clip(0.5 + 5.0 * box_points[:, 1], 0.0, 1.0)  # surer towards +y
+    field = build_object_field(box_points)
+    grip = gripper_grasps(np.concatenate([verts, verts + [0.0, 0.0, 1.0]]), np.concatenate([joints, joints]),
+                          box_points, labels, ("body",), "body", field, part_probability=prob)
+    centre = grip.poses[0, :3, 3]
+    near = np.argsort(np.linalg.norm(box_points - centre, axis=1))[:CONFIDENCE_POINTS]
+    assert grip.part_confidence[0] == pytest.approx(prob[near].mean())
+    assert grip.status[1] == "no_contact" and np.isnan(grip.part_confidence[1])
+    assert _one(box_points, verts, joints).part_confidence is None  # not asked for
+
+
 def test_a_wall_behind_the_object_turns_the_approach_aside(box_points):
     # the hand's palm comes from behind (-z), through a wall: the gripper comes in from a side instead
     wall = box_cloud((0.5, 0.5, 0.004), centre=(0.0, 0.0, -0.06))

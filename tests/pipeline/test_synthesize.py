@@ -139,6 +139,24 @@ def test_to_dict_is_json_ready(pipe, mug_cloud):
     assert len(g["pose"]) == 48 and len(g["betas"]) == 10 and len(g["transl"]) == 3 and len(g["fingers"]) == 5
     assert len(g["wrist_pose"]["position"]) == 3 and len(g["wrist_pose"]["orientation_xyzw"]) == 4
     assert g["rank"] == 0 and "penetration_cm" in g["scores"]
+    assert 0.0 <= g["scores"]["part_confidence"] <= 1.0
+    assert g["gripper"]["part_confidence"] is None or 0.0 <= g["gripper"]["part_confidence"] <= 1.0
+
+
+def test_part_confidence_follows_the_segmenter(pipe, mug_cloud):
+    """The grasps' part confidence is the segmenter's probability of the named part where they touch:
+    high for the handle of a mug it segments well, and what ``segment`` gives at the contact points."""
+    from t2g_core.pipeline.scoring import contact_pairs
+
+    res = pipe.synthesize(mug_cloud, "grasp the handle of the mug", 4, seed=0, **FAST)
+    prob = pipe.segment(res.points, "grasp the handle of the mug", seed=0).probability
+    grasp_of, point_of = contact_pairs(res.vertices, res.points)
+    want = np.array([prob[point_of[grasp_of == g]].mean() for g in range(len(res))])
+    np.testing.assert_allclose(res.scores["part_confidence"], want, atol=0.05)
+    on = res.scores["contact_part"] == "handle"
+    assert on.any() and res.scores["part_confidence"][on].min() > 0.5
+    ok = res.gripper.valid
+    assert np.isfinite(res.gripper.part_confidence[ok]).all() and (res.gripper.part_confidence[ok] > 0.5).all()
 
 
 def test_segment_returns_a_mask_per_point(pipe, mug_cloud):
