@@ -105,6 +105,7 @@ def run_segmentation(args: argparse.Namespace) -> int:
     import torch
 
     from t2g_core.data.dataset import SplitData, read_manifest
+    from t2g_core.models.checkpoint import trained_on
     from t2g_core.eval.objects import resolve_data_dir
     from t2g_core.eval.segmentation import evaluate_segmentation, load_segnet, markdown
 
@@ -116,12 +117,12 @@ def run_segmentation(args: argparse.Namespace) -> int:
                                    progress=not args.no_progress)
     manifest = read_manifest(data)
     notes = {}
-    if ckpt.get("dataset_hash") and ckpt["dataset_hash"] != manifest.get("hash"):
+    if trained_on(ckpt, manifest) is False:
         notes["checkpoints"] = (f"the segnet was trained on another dataset than {data}: make sure its "
                                 f"{args.split} objects were not in its training set")
     result["meta"] = {
         "data": {"dir": str(data), "hash": manifest.get("hash"), "preset": manifest.get("preset")},
-        "checkpoint": {k: ckpt.get(k) for k in ("path", "dataset_hash", "epoch", "metrics")},
+        "checkpoint": {k: ckpt.get(k) for k in ("path", "dataset_hash", "dataset_build_key", "epoch", "metrics")},
         "max_per_category": args.objects,
         "notes": notes,
         "wall_s": round(time.perf_counter() - start, 2),

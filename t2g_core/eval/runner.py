@@ -32,6 +32,7 @@ from t2g_core.eval.objects import EvalObject, load_objects, resolve_data_dir
 from t2g_core.eval.presets import EvalPreset, get_preset
 from t2g_core.eval.rows import ROW_SPECS, ROWS, RowSpec
 from t2g_core.hand import load_hand
+from t2g_core.models.checkpoint import trained_on
 from t2g_core.pipeline.checkpoints import checkpoint_dir, checkpoint_path
 from t2g_core.pipeline.presets import SettingsPreset
 from t2g_core.pipeline.presets import get_preset as get_settings
@@ -90,7 +91,7 @@ class _Pipelines:
         return self._loaded[generator]
 
     def provenance(self) -> dict:
-        return {g: {k: p.meta.get(k) for k in ("dataset_hash", "epoch", "hand", "metrics")}
+        return {g: {k: p.meta.get(k) for k in ("dataset_hash", "dataset_build_key", "epoch", "hand", "metrics")}
                 for g, p in self._loaded.items() if p is not None}
 
 
@@ -191,10 +192,9 @@ def run_eval(
                 meta_rows[name]["settings"] = preset_name
     bar.close()
     manifest = read_manifest(data)
-    trained_on = {g: m["dataset_hash"] for g, m in (pipes.provenance() if pipes else {}).items()
-                  if m.get("dataset_hash") and m["dataset_hash"] != manifest.get("hash")}
-    if trained_on:
-        notes["checkpoints"] = (f"models {sorted(trained_on)} were trained on another dataset than {data}: "
+    elsewhere = [g for g, m in (pipes.provenance() if pipes else {}).items() if trained_on(m, manifest) is False]
+    if elsewhere:
+        notes["checkpoints"] = (f"models {sorted(elsewhere)} were trained on another dataset than {data}: "
                                 "make sure its test objects were not in their training set")
     meta = {
         "data": {"dir": str(data), "hash": manifest.get("hash"), "preset": manifest.get("preset")},

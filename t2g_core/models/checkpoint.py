@@ -2,7 +2,8 @@
 
 Layout: ``{"format", "kind", "config" (asdict of the model config),
 "state_dict", "meta", ...extra}``. ``meta`` records what a user needs to
-trust the model: ``hand``, ``dataset_hash`` (manifest "hash"), ``normalizer``
+trust the model: ``hand``, ``dataset_hash`` (manifest "hash"),
+``dataset_build_key`` (manifest "build_key"; see ``trained_on``), ``normalizer``
 ({"mean", "std"} lists, also in the state dict), ``metrics``, ``vocabulary``
 (category -> parts trained on), ``text_encoder`` ({"name", "dim"}),
 ``epoch``, ``view`` options and ``seed``. Training adds optimizer and RNG
@@ -45,6 +46,18 @@ def build_model(kind: str, cfg) -> nn.Module:
         raise InputError(f"unknown model kind {kind!r}; choose one of {', '.join(MODEL_KINDS)}")
     cfg_cls, model_cls = MODEL_KINDS[kind]
     return model_cls(from_dict(cfg_cls, cfg) if isinstance(cfg, dict) else cfg)
+
+
+def trained_on(meta: dict, manifest: dict) -> bool | None:
+    """Whether a checkpoint (its ``meta``) was trained on the dataset of ``manifest``: the same split
+    files (hash), or the same build (build key: the same code, preset, seed and hand, so the same
+    objects and grasps; a build restored on another CPU differs in the last bits of its regenerated
+    clouds, hence in its hash). None when the checkpoint records neither."""
+    if not meta.get("dataset_hash") and not meta.get("dataset_build_key"):
+        return None
+    if meta.get("dataset_hash") and meta["dataset_hash"] == manifest.get("hash"):
+        return True
+    return bool(meta.get("dataset_build_key")) and meta["dataset_build_key"] == manifest.get("build_key")
 
 
 def atomic_save(obj: dict, path: str | Path) -> None:

@@ -204,6 +204,7 @@ class Trainer:
         meta = {
             "hand": ",".join(self.train_split.hand_names()),
             "dataset_hash": manifest.get("hash"),
+            "dataset_build_key": manifest.get("build_key"),
             "metrics": metrics,
             "vocabulary": self.train_split.vocabulary(),
             "text_encoder": {"name": self.text_encoder.name, "dim": self.text_encoder.dim},

@@ -97,7 +97,8 @@ def write_dataset(folder, seed=0, train_objects=4, val_objects=2, grasps_per_par
     for split, n in (("train", train_objects), ("val", val_objects)):
         save_npz(folder / f"{split}.npz", make_split(rng, n, grasps_per_part))
         paths.append(folder / f"{split}.npz")
-    (folder / "manifest.json").write_text(json.dumps({"preset": "test", "seed": seed, "hash": sha256_files(paths)}))
+    (folder / "manifest.json").write_text(json.dumps({"preset": "test", "seed": seed, "hash": sha256_files(paths),
+                                                       "build_key": f"test-{seed}"}))
     return folder
 
 

@@ -39,7 +39,8 @@ def test_training_lowers_the_loss_and_writes_a_loadable_model(kind, kw, tiny_dat
     assert "optimizer" not in raw
     model, meta = load_checkpoint(tmp_path / "model.pt")
     assert meta["kind"] == kind and meta["hand"] == "openhand"
-    assert meta["dataset_hash"] == json.loads((tiny_data / "manifest.json").read_text())["hash"]
+    manifest = json.loads((tiny_data / "manifest.json").read_text())
+    assert meta["dataset_hash"] == manifest["hash"] and meta["dataset_build_key"] == manifest["build_key"]
     assert meta["vocabulary"] == {"knife": ["blade", "handle"], "mug": ["body", "handle"]}
     assert meta["text_encoder"] == {"name": "minilm", "dim": 384}
     assert "val_loss" in meta["metrics"]
