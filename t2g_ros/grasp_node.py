@@ -14,12 +14,16 @@ it waits up to ``cloud_wait_timeout_s`` for the next cloud, else it fails.
 Inference runs in a child process (``t2g_core.pipeline.process``), driven by
 one worker thread fed by a latest-wins queue of ``queue_size`` requests:
 when it is full a new prompt pushes out the oldest pending one, which gets
-an ``ok: false`` result. Every request, good or bad, gets exactly one result
+an ``ok: false`` result. A publisher thread sends each reply's outputs, in
+the order the replies were made, so the worker hands the next request to the
+child while the previous one's markers are still being written (a client
+that asks again as soon as it has a result does not wait for them). Every request, good or bad, gets exactly one result
 with its ``request_id`` (``<node name>-<n>``) and one status, whose
 ``max_callback_delay_ms`` is the worst executor delay since the previous status.
 """
 from __future__ import annotations
 
+import queue
 import threading
 import time
 import traceback
@@ -32,7 +36,8 @@ from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Header, String
 
 from msg_adapters.cdr import message_class
-from msg_adapters.grasp_request import OUTPUTS, GraspReply, RequestOptions, failure, no_cloud_error, output_header, serve
+from msg_adapters.grasp_request import (OUTPUTS, RESULT, GraspReply, RequestOptions, failure, no_cloud_error,
+                                        output_header, serve)
 from t2g_core.pipeline.memory import release_free_memory
 from t2g_core.pipeline.process import InferenceProcessError, ProcessSpec, Text2GraspProcess
 from t2g_ros import params, qos
@@ -77,6 +82,9 @@ class GraspNode(Node):
         self.create_subscription(PointCloud2, "object_cloud", self.clouds.put, qos.CLOUD[p["cloud_qos"]])
         self.create_subscription(String, "grasp_prompt", self._on_prompt, qos.RELIABLE)
         self.add_post_set_parameters_callback(self._on_params_set)
+        self._outbox: queue.SimpleQueue[tuple[GraspRequest, GraspReply] | None] = queue.SimpleQueue()
+        self._publisher = threading.Thread(target=self._send, name="t2g-grasp-publisher", daemon=True)
+        self._publisher.start()
         self._worker = threading.Thread(target=self._work, name="t2g-grasp-worker", daemon=True)
         self._worker.start()
         self.get_logger().info("ready: waiting for clouds on object_cloud and prompts on grasp_prompt")
@@ -94,7 +102,7 @@ class GraspNode(Node):
 
     def _supersede(self, dropped: list[GraspRequest]) -> None:
         for old in dropped:
-            self._publish(old, failure(old.request_id, old.prompt, self._fallback_header(), SUPERSEDED, "WARN"))
+            self._outbox.put((old, failure(old.request_id, old.prompt, self._fallback_header(), SUPERSEDED, "WARN")))
 
     # --- worker thread --------------------------------------------------------------------
     def _work(self) -> None:
@@ -102,13 +110,33 @@ class GraspNode(Node):
             self.get_logger().info(f"{req.request_id}: prompt {req.prompt[:80]!r}")
             try:
                 self._serve(req)
-                release_free_memory()  # the request's clouds and messages
             except Exception:  # a bug must not stop the worker; the request still gets an answer
+                if self._closing.is_set() or not self.context.ok():
+                    return
+                self.get_logger().error(f"{req.request_id}: internal error\n{traceback.format_exc()}")
+                self._outbox.put((req, self._internal_error(req)))
+
+    def _internal_error(self, req: GraspRequest) -> GraspReply:
+        return failure(req.request_id, req.prompt, self._fallback_header(), "internal error in the grasp node; "
+                       "see its log")
+
+    # --- publisher thread -----------------------------------------------------------------
+    def _send(self) -> None:
+        """Publish the replies the worker and the executor queue, one after another in their order."""
+        while (item := self._outbox.get()) is not None:
+            req, reply = item
+            del item
+            sent: list[str] = []
+            try:
+                self._publish(req, reply, sent)
+            except Exception:  # a bug must not stop the publisher; the request still gets one result
                 if self._closing.is_set() or not self.context.ok():
                     return  # publishing failed because the node is shutting down
                 self.get_logger().error(f"{req.request_id}: internal error\n{traceback.format_exc()}")
-                self._publish(req, failure(req.request_id, req.prompt, self._fallback_header(),
-                                           "internal error in the grasp node; see its log"))
+                if RESULT not in sent:
+                    self._publish(req, self._internal_error(req), sent)
+            del req, reply
+            release_free_memory()  # the request's clouds and messages
 
     def _serve(self, req: GraspRequest) -> None:
         opts = RequestOptions.from_values(params.values(self, PARAMS))
@@ -118,8 +146,8 @@ class GraspNode(Node):
         if cloud is None:
             _, received = self.clouds.latest()
             age = None if received == float("-inf") else time.monotonic() - received
-            self._publish(req, failure(req.request_id, req.prompt, self._fallback_header(),
-                                       no_cloud_error("object_cloud", opts, age)))
+            self._outbox.put((req, failure(req.request_id, req.prompt, self._fallback_header(),
+                                           no_cloud_error("object_cloud", opts, age))))
             return
         header = self._header(cloud)
         try:
@@ -132,13 +160,14 @@ class GraspNode(Node):
                             "this request; it restarts for the next one (see the node's log)")
         finally:
             self._log_restart()
-        self._publish(req, reply)
+        self._outbox.put((req, reply))
 
-    def _publish(self, req: GraspRequest, reply: GraspReply) -> None:
-        """Publish every output of the reply, and log it."""
+    def _publish(self, req: GraspRequest, reply: GraspReply, sent: list[str]) -> None:
+        """Publish every output of the reply (appending each topic to ``sent``), and log it."""
         latency = time.monotonic() - req.received
         for topic, msg in reply.outputs(latency, self.get_name(), max_callback_delay_ms=self.delay.take_ms()):
             self.pubs[topic].publish(msg)
+            sent.append(topic)
         # One call site per severity: rclpy refuses a severity change at the same call site.
         if reply.level == "OK":
             self.get_logger().info(f"{req.request_id}: {len(reply.result['grasps'])} grasps in {latency:.2f} s")
@@ -172,13 +201,17 @@ class GraspNode(Node):
         return Header(stamp=self.get_clock().now().to_msg(), frame_id=self.get_parameter("default_frame_id").value)
 
     def destroy_node(self) -> None:
-        """Stop the worker and the inference process (a request in hand is dropped), then destroy the node."""
+        """Stop the worker and the inference process (a request in hand is dropped), let the publisher
+        send what the worker made, then destroy the node."""
         self._closing.set()
         self.requests.close()
         self.clouds.close()
         self.pipeline.close()
         if self._worker.is_alive():
             self._worker.join(timeout=30.0)
+        self._outbox.put(None)
+        if self._publisher.is_alive():
+            self._publisher.join(timeout=30.0)
         super().destroy_node()
 
 

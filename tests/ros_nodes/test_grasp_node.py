@@ -264,6 +264,28 @@ def test_a_newer_prompt_supersedes_a_pending_one(graph, probe, object_points):
         probe.set_params(NODE, TIMING)
 
 
+def test_back_to_back_prompts_each_get_their_outputs_in_order(graph, probe, object_points):
+    """Three prompts at once (a queue of three): the worker takes each next one while the publisher
+    thread still sends the one before; every request still gets one status, in the order asked,
+    and the last one's outputs are all published."""
+    assert all(r.successful for r in probe.set_params(NODE, {"queue_size": 3}))
+    try:
+        probe.send_cloud(_cloud(object_points["mug"]))
+        n_status, n_markers = probe.count("/grasps/status"), probe.count("/grasps/markers")
+        for i in range(3):
+            probe.pubs["grasp_prompt"].publish(String(data=f"{PROMPT} #{i}"))
+        statuses = probe.wait("/grasps/status", n_status + 3, timeout=120)[n_status:]
+        values = [{kv.key: kv.value for kv in arr.status[0].values} for arr in statuses]
+        ids = [int(v["request_id"].rsplit("-", 1)[1]) for v in values]
+        assert ids == sorted(ids) and len(set(ids)) == 3, ids
+        assert all(arr.status[0].level == DiagnosticStatus.OK for arr in statuses)
+        last = probe.result_of(values[-1]["request_id"])
+        assert last["ok"] and last["prompt"] == f"{PROMPT} #2"
+        assert probe.count("/grasps/markers") >= n_markers + 1  # latched: at least the newest
+    finally:
+        probe.set_params(NODE, {"queue_size": 1})
+
+
 REFUSED = [  # (name, value, reason pattern)
     ("num_grasps", 0, r"out of range"),
     ("diffusion_steps", 101, r"out of range"),
