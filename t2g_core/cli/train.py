@@ -70,9 +70,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="grasps of one object sharing one augmented cloud in a batch (diffusion, vae; "
                    f"default {TRAIN['grasps_per_cloud']})")
     p.add_argument("--joint-loss-weight", type=float, default=TRAIN["joint_loss_weight"],
-                   help="diffusion and vae: weight of the hand-joint distance term (cm^2; diffusion: weighted "
-                   "by the signal level) beside the parameter loss (default "
-                   f"{TRAIN['joint_loss_weight']}; 0: off)")
+                   help="diffusion: weight of the hand-joint distance term (cm^2, weighted by the signal "
+                   f"level) beside the parameter loss (default {TRAIN['joint_loss_weight']}; 0: off)")
     p.add_argument("--text-dropout", type=float, default=TRAIN["text_dropout"],
                    help="diffusion: share of training prompts replaced by the part-free prompt, for "
                    f"classifier-free guidance at sampling (default {TRAIN['text_dropout']})")

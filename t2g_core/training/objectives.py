@@ -79,19 +79,6 @@ def _randn(shape, like: torch.Tensor, generator: torch.Generator | None) -> torc
     return torch.randn(shape, generator=generator).to(like)
 
 
-def joint_error_cm2(hand: nn.Module, model, pred_norm: torch.Tensor, grasps: torch.Tensor) -> torch.Tensor:
-    """(B,) mean squared distance (cm^2) over the hand's 21 joints and fingertips between the hands
-    posed by predicted grasps (normalised by ``model.normalizer``) and by the true (raw) ones."""
-    parts = unpack(torch.cat([model.normalizer.denormalize(pred_norm), grasps]))
-    pred_j, true_j = hand(parts["pose"], parts["betas"], parts["transl"]).joints.chunk(2)
-    return ((pred_j - true_j) * 100.0).square().sum(-1).mean(-1)
-
-
-def _check_joint_term(hand: nn.Module | None, joint_weight: float) -> None:
-    if joint_weight < 0 or (joint_weight > 0 and hand is None):
-        raise ValueError("joint_weight must be >= 0, and > 0 needs a hand model")
-
-
 class DiffusionObjective(nn.Module):
     """Text2Grasp's DDPM loss: || g0 - f(g_t, t, c) ||^2 on normalised grasps, t uniform.
 
@@ -104,11 +91,20 @@ class DiffusionObjective(nn.Module):
 
     def __init__(self, model, hand: nn.Module | None = None, joint_weight: float = 0.0):
         super().__init__()
-        _check_joint_term(hand, joint_weight)
+        if joint_weight < 0 or (joint_weight > 0 and hand is None):
+            raise ValueError("joint_weight must be >= 0, and > 0 needs a hand model")
         self.model = model
         self.hand = hand if joint_weight > 0 else None
         self.joint_weight = joint_weight
         self.schedule = DiffusionSchedule.from_config(model.cfg.schedule)
+
+    def _joint_error_cm2(self, pred_norm: torch.Tensor, grasps: torch.Tensor) -> torch.Tensor:
+        """(B,) mean squared joint distance (cm^2) between predicted (normalised) and true (raw) grasps."""
+        both = torch.cat([self.model.normalizer.denormalize(pred_norm), grasps])
+        parts = unpack(both)
+        joints = self.hand(parts["pose"], parts["betas"], parts["transl"]).joints
+        pred_j, true_j = joints.chunk(2)
+        return ((pred_j - true_j) * 100.0).square().sum(-1).mean(-1)
 
     def forward(self, b: GraspBatch, generator: torch.Generator | None = None) -> tuple[torch.Tensor, dict]:
         m = self.model
@@ -121,25 +117,17 @@ class DiffusionObjective(nn.Module):
         if self.hand is None:
             return param, {"loss": param.item()}
         signal = self.schedule.alphas_cumprod[i].to(g0)
-        joints = (signal * joint_error_cm2(self.hand, m, pred, b.grasps)).mean()
+        joints = (signal * self._joint_error_cm2(pred, b.grasps)).mean()
         loss = param + self.joint_weight * joints
         return loss, {"loss": loss.item(), "param": param.item(), "joints_cm2": joints.item()}
 
 
 class VAEObjective(nn.Module):
-    """CVAE loss: summed squared error of the normalised grasp + kl_weight * KL(q(z|g,c) || N(0, I)).
+    """CVAE loss: summed squared error of the normalised grasp + kl_weight * KL(q(z|g,c) || N(0, I))."""
 
-    With a ``hand`` and ``joint_weight`` > 0 it adds the hand-joint term of ``DiffusionObjective``
-    for the reconstruction; the reconstruction error sums over the grasp's dimensions where the
-    diffusion's averages, so the term is scaled by their number and one weight balances both.
-    """
-
-    def __init__(self, model, hand: nn.Module | None = None, joint_weight: float = 0.0):
+    def __init__(self, model):
         super().__init__()
-        _check_joint_term(hand, joint_weight)
         self.model = model
-        self.hand = hand if joint_weight > 0 else None
-        self.joint_weight = joint_weight
 
     def forward(self, b: GraspBatch, generator: torch.Generator | None = None) -> tuple[torch.Tensor, dict]:
         m = self.model
@@ -147,15 +135,10 @@ class VAEObjective(nn.Module):
         cond = m.encode(b.points, b.text, normals=_normals(m, b.normals), cloud_index=b.pair_cloud)
         mu, logvar = m.posterior(g0, cond, b.grasp_pair)
         z = mu + _randn(mu.shape, mu, generator) * (0.5 * logvar).exp()
-        pred = m.decode(z, cond, b.grasp_pair)
-        recon = (pred - g0).square().sum(-1).mean()
+        recon = (m.decode(z, cond, b.grasp_pair) - g0).square().sum(-1).mean()
         kl = (0.5 * (mu.square() + logvar.exp() - 1.0 - logvar)).sum(-1).mean()
         loss = recon + m.cfg.kl_weight * kl
-        if self.hand is None:
-            return loss, {"loss": loss.item(), "recon": recon.item(), "kl": kl.item()}
-        joints = joint_error_cm2(self.hand, m, pred, b.grasps).mean()
-        loss = loss + self.joint_weight * g0.shape[-1] * joints
-        return loss, {"loss": loss.item(), "recon": recon.item(), "kl": kl.item(), "joints_cm2": joints.item()}
+        return loss, {"loss": loss.item(), "recon": recon.item(), "kl": kl.item()}
 
 
 class SegNetObjective(nn.Module):

@@ -16,9 +16,9 @@ class TrainOptions:
     ``key=value`` strings (``t2g_core.models.config.apply_overrides``);
     ``view.num_points`` is replaced by the model's ``condition.num_points``.
     joint_loss_weight: > 0 adds the hand-joint distance term of ``objectives.DiffusionObjective``
-    (per cm^2) to the parameter loss, for diffusion and vae (segnet ignores it). text_dropout: the
-    share of training prompts replaced by the part-free ``NULL_PROMPT``, so that sampling can use
-    classifier-free guidance; diffusion only. Both are the shipped TextGraspDiff's settings.
+    (per cm^2) to the parameter loss. text_dropout: the share of training prompts replaced by the
+    part-free ``NULL_PROMPT``, so that sampling can use classifier-free guidance. Both are the
+    shipped TextGraspDiff's settings and apply to diffusion only (the other kinds ignore them).
     init: a model checkpoint (``model.pt``) to start from, config and weights
     (fine-tuning, e.g. with other view options); ``resume`` continues a run instead.
     lr_schedule: ``constant`` or ``cosine`` (per step from ``lr`` down to ``min_lr`` at the last

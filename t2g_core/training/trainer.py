@@ -112,9 +112,9 @@ class Trainer:
         self.val_set = MemoDataset(self._dataset(self.val_split, opts.seed + 1)) if has_val else None
         if not 0 <= opts.text_dropout < 1 or opts.joint_loss_weight < 0:
             raise InputError("--text-dropout takes a share in [0, 1) and --joint-loss-weight a value >= 0")
-        # the joint term is the grasp models', text dropout (for guidance) the diffusion's; segnet ignores both
-        self.joint_loss_weight = opts.joint_loss_weight if self.grasps else 0.0
-        self.text_dropout = opts.text_dropout if opts.kind == "diffusion" else 0.0
+        diffusion = opts.kind == "diffusion"  # the other kinds ignore both
+        self.joint_loss_weight = opts.joint_loss_weight if diffusion else 0.0
+        self.text_dropout = opts.text_dropout if diffusion else 0.0
         prompts = training_prompts([s for s in (self.train_split, self.val_split) if s is not None], self.view)
         if prompts and self.text_dropout:
             prompts.append(NULL_PROMPT)
@@ -152,7 +152,7 @@ class Trainer:
     def _objective(self, model, joints: VertexSubset | None):
         if joints is None:
             return OBJECTIVES[self.opts.kind](model)
-        return OBJECTIVES[self.opts.kind](model, joints, self.joint_loss_weight)
+        return OBJECTIVES["diffusion"](model, joints, self.joint_loss_weight)
 
     def _init_checkpoint(self) -> dict | None:
         if self.opts.init is None:

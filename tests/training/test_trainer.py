@@ -124,25 +124,24 @@ def test_joint_term_measures_hand_joint_distance_in_cm2(tiny_data, model_overrid
     from t2g_core.models.checkpoint import build_model, default_config
     from t2g_core.models.config import apply_overrides
     from t2g_core.models.grasp_codec import GraspNormalizer
-    from t2g_core.training.objectives import DiffusionObjective, VAEObjective, joint_error_cm2
+    from t2g_core.training.objectives import DiffusionObjective
 
     hand = load_hand("openhand")
     model = build_model("diffusion", apply_overrides(default_config("diffusion"), list(model_overrides["diffusion"])))
     grasps = torch.zeros(3, 66)
     grasps[:, 3:48] = 0.2 * torch.randn(3, 45, generator=torch.Generator().manual_seed(0))
     model.normalizer = GraspNormalizer.fit(torch.cat([grasps, grasps + 0.1]))
-    subset = VertexSubset(hand, spread_vertex_ids(hand, num=0))
+    objective = DiffusionObjective(model, VertexSubset(hand, spread_vertex_ids(hand, num=0)), joint_weight=0.1)
     moved = grasps.clone()
     moved[:, 58:61] += torch.tensor([0.01, 0.0, 0.0])  # 1 cm of wrist offset moves every joint 1 cm
-    err = joint_error_cm2(subset, model, model.normalizer.normalize(moved), grasps)
+    err = objective._joint_error_cm2(model.normalizer.normalize(moved), grasps)
     torch.testing.assert_close(err, torch.ones(3), atol=1e-3, rtol=0)
     bent = grasps.clone()
     bent[:, 3:6] += 0.5  # a bent index finger moves some joints only
-    err = joint_error_cm2(subset, model, model.normalizer.normalize(bent), grasps)
+    err = objective._joint_error_cm2(model.normalizer.normalize(bent), grasps)
     assert (err > 0.01).all() and (err < 10).all()
-    for objective in (DiffusionObjective, VAEObjective):
-        with pytest.raises(ValueError, match="needs a hand"):
-            objective(model, None, joint_weight=0.1)
+    with pytest.raises(ValueError, match="needs a hand"):
+        DiffusionObjective(model, None, joint_weight=0.1)
 
 
 def test_training_with_the_joint_term_records_it(tiny_data, model_overrides, tmp_path):
@@ -153,8 +152,7 @@ def test_training_with_the_joint_term_records_it(tiny_data, model_overrides, tmp
     _, meta = load_checkpoint(tmp_path / "model.pt")
     assert meta["joint_loss_weight"] == 0.03
     vae = train(options("vae", tiny_data, tmp_path / "vae", model_overrides, epochs=1, joint_loss_weight=0.03))
-    meta = load_checkpoint(tmp_path / "vae" / "model.pt")[1]
-    assert meta["joint_loss_weight"] == 0.03 and meta["text_dropout"] == 0.0  # guidance is the diffusion's
+    assert load_checkpoint(tmp_path / "vae" / "model.pt")[1]["joint_loss_weight"] == 0.0  # diffusion only
     assert vae["epochs"][0]["train_loss"] > 0
     with pytest.raises(InputError, match="joint-loss-weight"):
         train(options("diffusion", tiny_data, tmp_path / "bad", model_overrides, epochs=1, joint_loss_weight=-1.0))
@@ -187,31 +185,3 @@ def test_text_dropout_swaps_whole_pairs_for_the_part_free_prompt(tiny_data, mode
     assert load_checkpoint(tmp_path / "model.pt")[1]["text_dropout"] == 0.2
     with pytest.raises(InputError, match="text-dropout"):
         train(options("diffusion", tiny_data, tmp_path / "bad", model_overrides, epochs=1, text_dropout=1.0))
-
-
-def test_the_vae_joint_term_adds_the_scaled_joint_error_of_its_reconstruction(model_overrides):
-    from t2g_core.hand import load_hand
-    from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
-    from t2g_core.models.checkpoint import build_model, default_config
-    from t2g_core.models.config import apply_overrides
-    from t2g_core.models.grasp_codec import GraspNormalizer
-    from t2g_core.models.text_encoder import load_text_encoder
-    from t2g_core.training.objectives import VAEObjective, prepare_grasps
-
-    model = build_model("vae", apply_overrides(default_config("vae"), list(model_overrides["vae"])))
-    gen = torch.Generator().manual_seed(1)
-    n = model.cfg.condition.num_points
-    grasps = torch.zeros(4, 66)
-    grasps[:, 3:48] = 0.2 * torch.randn(4, 45, generator=gen)
-    batch = {"points": 0.05 * torch.randn(2, n, 3, generator=gen), "normals": torch.randn(2, n, 3, generator=gen),
-             "grasps": grasps, "cloud_index": torch.tensor([0, 0, 1, 1]),
-             "prompts": ["grasp the handle of the mug"] * 4}
-    b = prepare_grasps(batch, load_text_encoder(model.cfg.condition.text_encoder), torch.device("cpu"))
-    model.normalizer = GraspNormalizer.fit(torch.cat([grasps, grasps + 0.1]))
-    hand = load_hand("openhand")
-    subset = VertexSubset(hand, spread_vertex_ids(hand, num=0))
-    plain, _ = VAEObjective(model)(b, torch.Generator().manual_seed(0))
-    joint, parts = VAEObjective(model, subset, joint_weight=0.03)(b, torch.Generator().manual_seed(0))
-    assert parts["joints_cm2"] > 0
-    torch.testing.assert_close(joint - plain, torch.tensor(0.03 * grasps.shape[-1] * parts["joints_cm2"]),
-                               rtol=1e-4, atol=1e-4)
