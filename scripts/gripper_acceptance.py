@@ -1,7 +1,9 @@
 """Gripper grasps on a built dataset's split (test by default): per part prompt, the share of returned hand grasps
 that give a valid gripper grasp closing on the named part, and the share of those that hold the
 object in the gripper simulation. Prints a markdown table per category and part (summed over the
-split's objects); --json writes the per-object rows. Tune on ``--split val``; measure test once.
+split's objects), and how well the grasps' ``part_confidence`` tells the "ok" grasps that close on
+the named part from those that do not; --json writes the per-object rows. Tune on ``--split
+val``; measure test once.
 
     python scripts/gripper_acceptance.py --data data_cache/tiny --grasps 10 [--json out.json]
 
@@ -39,6 +41,7 @@ def main() -> int:
     pipe = Text2Grasp.from_pretrained()
     rows = []
     statuses: dict[str, int] = defaultdict(int)
+    confidence: dict[bool, list[float]] = {True: [], False: []}  # of "ok" grasps, by closing on the part
     with metrics.ObjectCache() as cache:
         for obj in objects:
             view = requests.input_view(obj, "canonical", args.split, args.seed)
@@ -53,6 +56,8 @@ def main() -> int:
                 centres = np.where(np.isfinite(grip.poses[:, :3, 3]), grip.poses[:, :3, 3], 0.0)
                 on_gt = obj.labels[tree.query(centres)[1]] == part
                 valid = grip.valid & on_gt
+                for right, c in zip(on_gt[grip.valid], grip.part_confidence[grip.valid]):
+                    confidence[bool(right)].append(float(c))
                 held = np.zeros(len(grip), dtype=bool)
                 if valid.any():
                     held[valid] = metrics.gripper_hold(grip.poses[valid], grip.widths[valid], obj.mesh, cache=cache)
@@ -76,9 +81,21 @@ def main() -> int:
     total = {k: sum(r[k] for r in rows) for k in ("grasps", "valid_on_part", "held")}
     print(f"\nall: {total['valid_on_part']}/{total['grasps']} valid on part, {total['held']} held; statuses "
           f"{dict(statuses)}; {time.perf_counter() - start:.0f} s")
+    right, wrong = (np.asarray(confidence[k]) for k in (True, False))
+    print(f"\n'ok' grasps closing on the named part: {len(right)} (part_confidence median "
+          f"{np.median(right) if len(right) else float('nan'):.2f}), elsewhere: {len(wrong)} (median "
+          f"{np.median(wrong) if len(wrong) else float('nan'):.2f})")
+    refusal = {}
+    for t in (0.5, 0.6, 0.7, 0.8):
+        refusal[t] = {"kept_right": float((right >= t).mean()) if len(right) else None,
+                      "refused_wrong": float((wrong < t).mean()) if len(wrong) else None}
+        print(f"refusing part_confidence < {t}: keeps {100 * (refusal[t]['kept_right'] or 0):.1f} % of those on "
+              f"the part, refuses {100 * (refusal[t]['refused_wrong'] or 0):.1f} % of the others")
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump({"rows": rows, "statuses": statuses, "total": total}, fh, indent=1)
+            json.dump({"rows": rows, "statuses": statuses, "total": total,
+                       "confidence": {"right": right.tolist(), "wrong": wrong.tolist(),
+                                      "refusal": {str(t): v for t, v in refusal.items()}}}, fh, indent=1)
     return 0
 
 
