@@ -165,7 +165,7 @@ class PartChoice:
     candidates: tuple[str, ...]  # when ambiguous
     negated: tuple[str, ...]  # part keys the text excludes
     foreign: tuple[str, ...]  # part words that are no part of the category
-    landmarks: tuple[tuple[str, str], ...] = ()  # (relation, part key) the part was read from
+    landmarks: tuple[tuple[str, str], ...] = ()  # (relation, part key): parts named as landmarks
 
 
 def choose_part(
@@ -191,7 +191,7 @@ def choose_part(
                 landmarks.append((m.relation, keys[0]))
             continue
         if len(keys) == 1:
-            return PartChoice(keys[0], m, (), tuple(negated), tuple(foreign))
+            return PartChoice(keys[0], m, (), tuple(negated), tuple(foreign), tuple(landmarks))
         candidates = candidates or keys
     if not candidates and landmarks and category is not None:
         near = part_beside(landmarks, vocab.parts[category], vocab.part_order.get(category))
@@ -200,8 +200,8 @@ def choose_part(
     if not candidates and negated and category is not None:
         left = [p for p in vocab.parts[category] if p not in negated]
         if len(left) == 1:
-            return PartChoice(left[0], None, (), tuple(negated), tuple(foreign))
-    return PartChoice(None, None, candidates, tuple(negated), tuple(foreign))
+            return PartChoice(left[0], None, (), tuple(negated), tuple(foreign), tuple(landmarks))
+    return PartChoice(None, None, candidates, tuple(negated), tuple(foreign), tuple(landmarks))
 
 
 def part_beside(landmarks: list[tuple[str, str]], parts: tuple[str, ...], order: tuple[str, ...] | None) -> str | None:

@@ -87,3 +87,9 @@ def test_meaning_needs_a_lift_over_the_bare_request_and_a_margin_over_other_part
     assert (got.part, got.description) == ("body", body) and got.margin > 0.02 and got.lift > 0.07
     assert meaning.match("between the two", "mug") is None  # both parts equally close: no margin
     assert meaning.match("about the mug only", "mug") is None  # no closer to a part than the bare request
+
+
+def test_a_landmark_without_an_object_asks_for_the_object(pipe):
+    with pytest.raises(InputError, match="names the cap only as a landmark; name the object"):
+        pipe.read_prompt("hold it just below the cap")
+    assert pipe.read_prompt("hold it just below the cap", category="bottle") == ("bottle", "neck")
