@@ -125,4 +125,9 @@ def json_value(value: Any) -> Any:
 
 
 def _floats(values: np.ndarray) -> list[float | None]:
-    return [json_value(float(v)) for v in np.asarray(values, dtype=np.float64).ravel()]
+    """The values as a flat list of Python floats, non-finite ones as None."""
+    flat = np.asarray(values, dtype=np.float64).ravel()
+    out = flat.tolist()
+    if not np.isfinite(flat).all():
+        out = [v if math.isfinite(v) else None for v in out]
+    return out
