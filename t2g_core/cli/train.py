@@ -47,9 +47,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="template prompts, train paraphrases, or a mix (default; --personalised-ratio)")
     p.add_argument("--personalised-ratio", type=float, default=VIEW.personalised_ratio,
                    help="share of personalised prompts for 'mixed'")
-    p.add_argument("--description-ratio", type=float, default=VIEW.description_ratio,
-                   help="share of the personalised prompts that name the part by what it is or does, from the "
-                   f"prompt reader's part descriptions (default {VIEW.description_ratio})")
     p.add_argument("--prompt-pool", type=int, default=VIEW.prompt_pool,
                    help="train phrasings per (category, part) for personalised prompts (0 = all)")
     camera = ", ".join(f"{k}={v}" for k, v in DEPTH_CAMERA.items())
@@ -99,8 +96,7 @@ def run(args: argparse.Namespace) -> int:
         lr=args.lr, lr_schedule=args.lr_schedule, min_lr=args.min_lr, ema=args.ema, device=args.device,
         resume=args.resume, init=args.init, seed=args.seed, workers=args.workers,
         view=ViewOptions(rotate=args.rotate, partial_prob=args.partial_prob, text_style=args.text_style,
-                         personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool,
-                         description_ratio=args.description_ratio, **artefacts),
+                         personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool, **artefacts),
         grasps_per_cloud=args.grasps_per_cloud, joint_loss_weight=args.joint_loss_weight,
         text_dropout=args.text_dropout,
         text_encoder=args.text_encoder,

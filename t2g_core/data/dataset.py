@@ -125,12 +125,6 @@ def sample_text(category: str, part: str, opts: ViewOptions, rng: np.random.Gene
     )
     if not personalised:
         return taxonomy.template_prompt(category, part)
-    if opts.description_ratio > 0 and rng.random() < opts.description_ratio:
-        from t2g_core.text.paraphrase import description_phrasings
-
-        described = description_phrasings(category, part)
-        if described:
-            return described[int(rng.integers(len(described)))]
     if opts.prompt_pool == 0:
         from t2g_core.text.paraphrase import sample_prompt
 

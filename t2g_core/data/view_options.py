@@ -21,8 +21,6 @@ class ViewOptions:
     (personalised with probability ``personalised_ratio``). prompt_pool: how many
     train phrasings per (category, part) personalised prompts draw from (a fixed
     set, so the text encoder's cache holds them all; 0 = any of them).
-    description_ratio: share of the personalised prompts that ask for the part by
-    what it is or does instead (``text.paraphrase.description_phrasings``).
 
     Partial views only (artefacts off by default; ``DEPTH_CAMERA`` holds typical values):
     rest_pose_prob: share shown lying in a stable resting pose on a table, seen
@@ -43,7 +41,6 @@ class ViewOptions:
     text_style: str = "mixed"
     personalised_ratio: float = 0.5
     prompt_pool: int = 128
-    description_ratio: float = 0.0
     rest_pose_prob: float = 0.0
     density_jitter: float = 0.0
     holes: int = 0
@@ -55,7 +52,7 @@ class ViewOptions:
         if self.text_style not in TEXT_STYLES:
             raise InputError(f"unknown text style {self.text_style!r}; choose one of {', '.join(TEXT_STYLES)}")
         shares = {k: getattr(self, k) for k in ("partial_prob", "personalised_ratio", "rest_pose_prob",
-                                                "density_jitter", "patch_prob", "description_ratio")}
+                                                "density_jitter", "patch_prob")}
         bad = [k for k, v in shares.items() if not 0.0 <= v <= 1.0]
         if bad:
             raise InputError(f"{', '.join(bad)} must lie in [0, 1]")

@@ -91,34 +91,6 @@ def sample_prompt(
     return _render(comp, int(rng.integers(comp.count)))
 
 
-@lru_cache(maxsize=None)
-def description_phrasings(category: str, part: str) -> tuple[str, ...]:
-    """Training prompts that ask for ``part`` of ``category`` by what it is or does, from the part
-    descriptions of the prompt reader ("Grasp the mug by the loop on its side"), with the
-    category's train words. A description that holds a held-out word (a part or category word
-    or a verb of the held-out split) is left out, so held-out phrasings stay unseen in training."""
-    from t2g_core.text.normalize import stem_phrase
-    from t2g_core.text.part_meaning import part_descriptions
-
-    _check(category, part)
-    held = [w for p in taxonomy.CATEGORY_BY_KEY[category].parts for w in word_split(category, p)[1]]
-    held += list(word_split(category, part)[3]) + list(_bank()["verbs"]["heldout"])
-    held_stems = {stem_phrase(w) for w in held}
-    cat_words = word_split(category, part)[2] or (taxonomy.CATEGORY_BY_KEY[category].display,)
-
-    def clean(description: str) -> bool:
-        stems = stem_phrase(description)
-        return not any(_contains(stems, h) for h in held_stems if h)
-
-    kept = [d for d in part_descriptions().get(category, {}).get(part, ()) if clean(d)]
-    return tuple(f"Grasp the {c} by {d}" for d in kept for c in cat_words)
-
-
-def _contains(words: tuple[str, ...], phrase: tuple[str, ...]) -> bool:
-    n = len(phrase)
-    return any(words[i:i + n] == phrase for i in range(len(words) - n + 1))
-
-
 def _render(comp: _Parts, index: int) -> str:
     for g in comp.groups:
         if index < comp.group_count(g):

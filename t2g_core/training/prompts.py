@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from t2g_core.data.dataset import SplitData, ViewOptions, _phrasings
 from t2g_core.domain import taxonomy
-from t2g_core.text.paraphrase import description_phrasings
 
 
 def training_prompts(splits: list[SplitData], opts: ViewOptions) -> list[str] | None:
@@ -27,6 +26,4 @@ def training_prompts(splits: list[SplitData], opts: ViewOptions) -> list[str] | 
                     out[taxonomy.template_prompt(category, part)] = None
                 if personalised:
                     out.update(dict.fromkeys(_phrasings(category, part, opts.prompt_pool)))
-                if personalised and opts.description_ratio > 0:
-                    out.update(dict.fromkeys(description_phrasings(category, part)))
     return list(out)

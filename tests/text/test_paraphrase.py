@@ -86,21 +86,3 @@ def test_sample_prompt_styles():
 def test_bad_arguments_raise_input_error(call):
     with pytest.raises(InputError):
         call()
-
-
-def test_description_phrasings_leave_out_every_held_out_word():
-    from t2g_core.text.normalize import stem_phrase
-    from t2g_core.text.paraphrase import _bank, description_phrasings, word_split
-
-    for cat in taxonomy.CATEGORIES:
-        held = {stem_phrase(w) for p in cat.parts for w in word_split(cat.key, p)[1]}
-        held |= {stem_phrase(v) for v in _bank()["verbs"]["heldout"]}
-        for part in cat.parts:
-            phrasings = description_phrasings(cat.key, part)
-            assert phrasings, (cat.key, part)
-            held_here = held | {stem_phrase(w) for w in word_split(cat.key, part)[3]}
-            for text in phrasings:
-                stems = stem_phrase(text)
-                assert not any(stems[i:i + len(h)] == h for h in held_here for i in range(len(stems))), text
-    # the mug handle's held-out word is "loop": its description "the loop on its side" is left out
-    assert not any("loop" in t for t in description_phrasings("mug", "handle"))
