@@ -56,8 +56,8 @@ def main() -> int:
                 centres = np.where(np.isfinite(grip.poses[:, :3, 3]), grip.poses[:, :3, 3], 0.0)
                 on_gt = obj.labels[tree.query(centres)[1]] == part
                 valid = grip.valid & on_gt
-                for right, c in zip(on_gt[grip.valid], grip.part_confidence[grip.valid]):
-                    confidence[bool(right)].append(float(c))
+                confidence[True].extend(grip.part_confidence[valid].tolist())
+                confidence[False].extend(grip.part_confidence[grip.valid & ~on_gt].tolist())
                 held = np.zeros(len(grip), dtype=bool)
                 if valid.any():
                     held[valid] = metrics.gripper_hold(grip.poses[valid], grip.widths[valid], obj.mesh, cache=cache)

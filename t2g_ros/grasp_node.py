@@ -17,9 +17,10 @@ when it is full a new prompt pushes out the oldest pending one, which gets
 an ``ok: false`` result. A publisher thread sends each reply's outputs, in
 the order the replies were made, so the worker hands the next request to the
 child while the previous one's markers are still being written (a client
-that asks again as soon as it has a result does not wait for them). Every request, good or bad, gets exactly one result
-with its ``request_id`` (``<node name>-<n>``) and one status, whose
-``max_callback_delay_ms`` is the worst executor delay since the previous status.
+that asks again as soon as it has a result does not wait for them). Every
+request, good or bad, gets exactly one result with its ``request_id``
+(``<node name>-<n>``) and one status, whose ``max_callback_delay_ms`` is the
+worst executor delay since the previous status.
 """
 from __future__ import annotations
 

@@ -317,8 +317,8 @@ class Text2Grasp:
                 return cat.key, meant.part, cat.parts
             raise InputError(f"the prompt {prompt[:80]!r} names no part of a {cat.display}; its parts are: "
                              f"{', '.join(PART_DISPLAY[p] for p in cat.parts)}")
-        if parsed.part is None and parsed.matched.get("landmarks"):
-            named = ", ".join(dict.fromkeys(PART_DISPLAY.get(lm.split()[-1], lm) for lm in parsed.matched["landmarks"]))
+        if parsed.part is None and parsed.landmark_parts:
+            named = ", ".join(PART_DISPLAY.get(p, p) for p in parsed.landmark_parts)
             raise InputError(f"the prompt {prompt[:80]!r} names the {named} only as a landmark; name the object "
                              f"(e.g. 'the bottle'), whose parts tell what lies beside it, or the part to hold")
         if parsed.part is None:

@@ -49,6 +49,7 @@ class ParsedPrompt:
     part: str | None
     text: str  # the prompt, whitespace collapsed
     matched: dict = field(default_factory=dict)  # which words gave what; see parse_prompt
+    landmark_parts: tuple[str, ...] = ()  # part keys named only as landmarks ("under the lid": cap)
 
 
 @dataclass(frozen=True)
@@ -278,4 +279,5 @@ def parse_prompt(
         matched["negated_parts"] = list(dict.fromkeys(choice.negated))
     if choice.foreign and category is not None:
         matched["parts_not_of_category"] = list(choice.foreign)
-    return ParsedPrompt(category=category, part=choice.part, text=clean, matched=matched)
+    return ParsedPrompt(category=category, part=choice.part, text=clean, matched=matched,
+                        landmark_parts=tuple(dict.fromkeys(part for _, part in choice.landmarks)))
