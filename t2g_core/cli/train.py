@@ -75,6 +75,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--text-dropout", type=float, default=TRAIN["text_dropout"],
                    help="diffusion: share of training prompts replaced by the part-free prompt, for "
                    f"classifier-free guidance at sampling (default {TRAIN['text_dropout']})")
+    p.add_argument("--dice-weight", type=float, default=TRAIN["dice_weight"],
+                   help="segnet: weight of a soft Dice term of the named part beside the per-point loss, so "
+                   f"small parts (a neck, a stem) weigh as much as large ones (default {TRAIN['dice_weight']}; "
+                   "0: off)")
     p.add_argument("--text-encoder", default="minilm", choices=("minilm", "clip"))
     p.add_argument("--text-encoder-path", default=None,
                    help="local folder of a CLIP text model (with --text-encoder clip)")
@@ -98,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
         view=ViewOptions(rotate=args.rotate, partial_prob=args.partial_prob, text_style=args.text_style,
                          personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool, **artefacts),
         grasps_per_cloud=args.grasps_per_cloud, joint_loss_weight=args.joint_loss_weight,
-        text_dropout=args.text_dropout,
+        text_dropout=args.text_dropout, dice_weight=args.dice_weight,
         text_encoder=args.text_encoder,
         text_encoder_path=args.text_encoder_path, overrides=tuple(args.overrides),
         checkpoint_every=args.checkpoint_every, show_progress=not args.no_progress,

@@ -113,7 +113,8 @@ def evaluate_segmentation(
     objects of each category (None: all). Returns plain data:
     ``{"split", "seed", "threshold", "iou_points", "objects": [obj_id],
     "conditions": {COND: {"mean_iou", "std_iou", "n", "skipped", "target"}},
-    "per_category": {CATEGORY: {COND: {"mean_iou", "std_iou", "n"}}}}``
+    "per_category": {CATEGORY: {COND: {"mean_iou", "std_iou", "n"}}},
+    "per_part": {CATEGORY: {PART: {COND: {"mean_iou", "std_iou", "n"}}}}}``
     (std over the (object, part) samples, ddof 0; mean and std None when n is 0).
     """
     unknown = [c for c in conditions if c not in CONDITIONS]
@@ -126,6 +127,7 @@ def evaluate_segmentation(
                             partial_prob=1.0 if CONDITIONS[c].partial else 0.0) for c in conditions}
     ious: dict[str, list[float]] = {c: [] for c in conditions}
     by_cat: dict[str, dict[str, list[float]]] = {}
+    by_part: dict[str, dict[str, dict[str, list[float]]]] = {}
     skipped = dict.fromkeys(conditions, 0)
     for o in tqdm(chosen.tolist(), desc="t2g eval --segmentation", unit="object", disable=not progress):
         category = str(a["obj_category"][o])
@@ -151,6 +153,9 @@ def evaluate_segmentation(
             iou = mask_iou(prob >= THRESHOLD, truth[present]).tolist()
             ious[cond] += iou
             cat_lists[cond] += iou
+            part_lists = by_part.setdefault(category, {})
+            for p, value in zip(keep, iou):
+                part_lists.setdefault(names[p], {c: [] for c in conditions})[cond].append(value)
     return {
         "split": split.name,
         "seed": int(seed),
@@ -159,6 +164,8 @@ def evaluate_segmentation(
         "objects": [str(a["obj_ids"][o]) for o in chosen],
         "conditions": {c: dict(_summary(ious[c]), skipped=skipped[c], target=TARGETS[c]) for c in conditions},
         "per_category": {cat: {c: _summary(v) for c, v in lists.items()} for cat, lists in by_cat.items()},
+        "per_part": {cat: {part: {c: _summary(v) for c, v in lists.items()} for part, lists in sorted(parts.items())}
+                     for cat, parts in by_part.items()},
     }
 
 
@@ -197,6 +204,11 @@ def markdown(result: dict) -> str:
             "| category | " + " | ".join(conds) + " |", "|---|" + "---:|" * len(conds)]
     for cat, per in result["per_category"].items():
         out.append(f"| {cat} | " + " | ".join(_num(per[c]["mean_iou"]) for c in conds) + " |")
+    out += ["", "## Mean IoU per part", "",
+            "| category | part | " + " | ".join(conds) + " |", "|---|---|" + "---:|" * len(conds)]
+    for cat, parts in result.get("per_part", {}).items():
+        for part, per in parts.items():
+            out.append(f"| {cat} | {part} | " + " | ".join(_num(per[c]["mean_iou"]) for c in conds) + " |")
     notes = meta.get("notes") or {}
     if notes:
         out += ["", "Notes:", ""] + [f"- {k}: {v}" for k, v in notes.items()]

@@ -142,16 +142,28 @@ class VAEObjective(nn.Module):
 
 
 class SegNetObjective(nn.Module):
-    """TextSegNet loss: per-point NLL of log-softmax over {elsewhere, named part}."""
+    """TextSegNet loss: per-point NLL of log-softmax over {elsewhere, named part}, plus
+    ``dice_weight`` times the soft Dice loss of the named part per cloud.
 
-    def __init__(self, model):
+    The NLL averages over all points, so a part with 2 % of them (a bottle's neck, a
+    flashlight's head) weighs 2 % of a cloud's loss; the Dice term weighs every part alike.
+    """
+
+    def __init__(self, model, dice_weight: float = 0.0):
         super().__init__()
+        if dice_weight < 0:
+            raise ValueError("dice_weight must be >= 0")
         self.model = model
+        self.dice_weight = dice_weight
 
     def forward(self, b: PartBatch, generator: torch.Generator | None = None) -> tuple[torch.Tensor, dict]:
         logits = self.model(b.points, b.text, normals=_normals(self.model, b.normals))
-        loss = nn.functional.nll_loss(logits.log_softmax(-1).flatten(0, 1), b.masks.flatten().long())
-        return loss, {"loss": loss.item()}
+        nll = nn.functional.nll_loss(logits.log_softmax(-1).flatten(0, 1), b.masks.flatten().long())
+        if self.dice_weight == 0:
+            return nll, {"loss": nll.item()}
+        dice = soft_dice_loss(logits.softmax(-1)[..., 1], b.masks)
+        loss = nll + self.dice_weight * dice
+        return loss, {"loss": loss.item(), "nll": nll.item(), "dice": dice.item()}
 
     @torch.no_grad()
     def iou(self, b: PartBatch) -> torch.Tensor:
@@ -160,6 +172,17 @@ class SegNetObjective(nn.Module):
         inter = (pred & b.masks).sum(-1).double()
         union = (pred | b.masks).sum(-1).double()
         return torch.where(union > 0, inter / union.clamp_min(1), torch.ones_like(union))
+
+
+def soft_dice_loss(prob: torch.Tensor, masks: torch.Tensor, eps: float = 1.0) -> torch.Tensor:
+    """Mean over clouds of 1 - soft Dice between part probabilities (B, N) and masks (B, N) bool.
+
+    ``eps`` (in points) keeps a cloud without the part (a partial view) near zero loss
+    when the network marks nothing there.
+    """
+    m = masks.to(prob.dtype)
+    dice = (2.0 * (prob * m).sum(-1) + eps) / (prob.sum(-1) + m.sum(-1) + eps)
+    return (1.0 - dice).mean()
 
 
 OBJECTIVES = {"diffusion": DiffusionObjective, "vae": VAEObjective, "segnet": SegNetObjective}

@@ -19,6 +19,8 @@ class TrainOptions:
     (per cm^2) to the parameter loss. text_dropout: the share of training prompts replaced by the
     part-free ``NULL_PROMPT``, so that sampling can use classifier-free guidance. Both are the
     shipped TextGraspDiff's settings and apply to diffusion only (the other kinds ignore them).
+    dice_weight: segnet only: the weight of a soft Dice term of the named part beside the
+    per-point NLL (``objectives.SegNetObjective``; 0 = off).
     init: a model checkpoint (``model.pt``) to start from, config and weights
     (fine-tuning, e.g. with other view options); ``resume`` continues a run instead.
     lr_schedule: ``constant`` or ``cosine`` (per step from ``lr`` down to ``min_lr`` at the last
@@ -44,6 +46,7 @@ class TrainOptions:
     grasps_per_cloud: int = 8
     joint_loss_weight: float = 0.03
     text_dropout: float = 0.1
+    dice_weight: float = 0.0
     text_encoder: str = "minilm"
     text_encoder_path: str | None = None
     overrides: tuple[str, ...] = ()

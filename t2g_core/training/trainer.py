@@ -110,8 +110,9 @@ class Trainer:
         self.train_set = self._dataset(self.train_split, opts.seed)
         # Validation views are drawn once (epoch 0, a fixed seed) so epochs compare.
         self.val_set = MemoDataset(self._dataset(self.val_split, opts.seed + 1)) if has_val else None
-        if not 0 <= opts.text_dropout < 1 or opts.joint_loss_weight < 0:
-            raise InputError("--text-dropout takes a share in [0, 1) and --joint-loss-weight a value >= 0")
+        if not 0 <= opts.text_dropout < 1 or opts.joint_loss_weight < 0 or opts.dice_weight < 0:
+            raise InputError("--text-dropout takes a share in [0, 1), --joint-loss-weight and --dice-weight "
+                             "values >= 0")
         diffusion = opts.kind == "diffusion"  # the other kinds ignore both
         self.joint_loss_weight = opts.joint_loss_weight if diffusion else 0.0
         self.text_dropout = opts.text_dropout if diffusion else 0.0
@@ -150,6 +151,8 @@ class Trainer:
         return VertexSubset(hand, spread_vertex_ids(hand, num=0)).to(self.ctx.device)
 
     def _objective(self, model, joints: VertexSubset | None):
+        if self.opts.kind == "segnet":
+            return OBJECTIVES["segnet"](model, self.opts.dice_weight)
         if joints is None:
             return OBJECTIVES[self.opts.kind](model)
         return OBJECTIVES["diffusion"](model, joints, self.joint_loss_weight)
@@ -214,6 +217,7 @@ class Trainer:
             "grasps_per_cloud": self.opts.grasps_per_cloud,
             "joint_loss_weight": self.joint_loss_weight,
             "text_dropout": self.text_dropout,
+            "dice_weight": self.opts.dice_weight if self.opts.kind == "segnet" else 0.0,
             "lr": self.opts.lr, "lr_schedule": self.opts.lr_schedule, "min_lr": self.opts.min_lr, "ema": self.opts.ema,
         }
         if self.grasps:

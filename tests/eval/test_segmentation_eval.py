@@ -111,6 +111,13 @@ def test_constant_models_score_the_part_shares():
         row = full["conditions"][name]
         assert row["n"] == 6
         assert row["mean_iou"] == pytest.approx(share.mean()) and row["std_iou"] == pytest.approx(share.std())
+        # Per part, each part scores its own share: the small part is where an all-on model fails.
+        for cat in ("mug", "knife"):
+            big, small = CATEGORY_BY_KEY[cat].parts
+            per_part = full["per_part"][cat]
+            assert per_part[big][name]["mean_iou"] == pytest.approx(share[0])
+            assert per_part[small][name]["mean_iou"] == pytest.approx(share[1])
+        assert full["per_part"]["mug"]["body"][name]["n"] == 2  # two mugs
     assert 0.0 < full["conditions"]["partial"]["mean_iou"] < 1.0
     none = evaluate_segmentation(ConstantSegNet(False), PartIndexEncoder(), split, progress=False,
                                  conditions=("template",))

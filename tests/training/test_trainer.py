@@ -185,3 +185,27 @@ def test_text_dropout_swaps_whole_pairs_for_the_part_free_prompt(tiny_data, mode
     assert load_checkpoint(tmp_path / "model.pt")[1]["text_dropout"] == 0.2
     with pytest.raises(InputError, match="text-dropout"):
         train(options("diffusion", tiny_data, tmp_path / "bad", model_overrides, epochs=1, text_dropout=1.0))
+
+
+def test_soft_dice_weighs_a_small_part_like_a_large_one():
+    from t2g_core.training.objectives import soft_dice_loss
+
+    masks = torch.zeros(2, 100, dtype=torch.bool)
+    masks[0, :50] = True  # a large part
+    masks[1, :2] = True  # a part of 2 points in 100
+    missed = (~masks).float()  # marks everything but the part
+    # The per-point loss of missing the small part is 25x smaller; the Dice loss is the same (about 1).
+    per_cloud = torch.stack([soft_dice_loss(missed[i:i + 1], masks[i:i + 1]) for i in range(2)])
+    assert per_cloud.tolist() == pytest.approx([1.0, 1.0], abs=0.02)
+    assert soft_dice_loss(masks.float(), masks).item() == pytest.approx(0.0, abs=1e-6)
+    # A cloud without the part (a partial view) costs nothing when nothing is marked.
+    assert soft_dice_loss(torch.zeros(1, 100), torch.zeros(1, 100, dtype=torch.bool)).item() == 0.0
+
+
+def test_segnet_training_with_the_dice_term_records_it(tiny_data, model_overrides, tmp_path):
+    summary = train(options("segnet", tiny_data, tmp_path, model_overrides, epochs=2, batch_size=4, lr=1e-3,
+                            dice_weight=1.0))
+    assert summary["epochs"][-1]["train_loss"] > 0
+    assert load_checkpoint(tmp_path / "model.pt")[1]["dice_weight"] == 1.0
+    with pytest.raises(InputError, match="dice-weight"):
+        train(options("segnet", tiny_data, tmp_path / "bad", model_overrides, epochs=1, dice_weight=-1.0))
