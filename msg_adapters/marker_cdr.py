@@ -44,7 +44,7 @@ class CdrWriter:
         arr = np.ascontiguousarray(array, dtype=dtype)
         if arr.size:
             self._align(arr.dtype.itemsize)
-            self.buf += arr.tobytes()
+            self.buf += memoryview(arr).cast("B")  # no intermediate bytes copy
 
     def string(self, text: str) -> None:
         data = text.encode("utf-8") + b"\x00"
