@@ -24,6 +24,10 @@ class GripperConfig:
     lever_fallback: a grasp from the hand's own frame whose closing line passes farther than this
     from the cloud's centroid gives way to the first working part-normal one, when that one's
     passes at most half as far.
+    min_part_confidence: with the segmenter's part probabilities, a candidate counts as on the
+    part only where their mean around its centre (``convert.closing_confidence``) is at least this
+    (0: the nearest point's label decides alone), so a centre on the part's doubtful edge tries the
+    next candidate instead of being returned as ``ok``.
     rotations_deg, tilts_deg, depths: the candidates tried when the hand's own frame does not fit
     (turned about the approach axis; approach tilted about the closing axis; degrees; moved
     along the approach towards the object, m).
@@ -42,6 +46,7 @@ class GripperConfig:
     force_n: float = 70.0
     friction: float = 1.0
     lever_fallback: float = 0.06
+    min_part_confidence: float = 0.6
     rotations_deg: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 75.0, -75.0, 90.0)
     tilts_deg: tuple[float, ...] = (0.0, 25.0, -25.0, 50.0, -50.0)
     depths: tuple[float, ...] = (0.0, 0.01, 0.02)

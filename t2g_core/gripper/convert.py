@@ -226,7 +226,7 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
         cand = candidate_frames(start_frames, config)                            # (M, K, 4, 4)
         cand_pairs = np.broadcast_to(pairs[idx][:, None], (*cand.shape[:2], 2, 3))
         poses[idx], widths[idx], code[idx], on_part[idx], found = _first_working(
-            cand, cand_pairs, pts, labels, target, tree, field, config)
+            cand, cand_pairs, pts, labels, target, tree, field, config, part_probability)
         centroid = pts.mean(0)
         lever = closing_lever(poses[idx], centroid)
         # no frame of the hand's fits, or the one that does closes far from the object's middle
@@ -238,7 +238,7 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
                                 config.max_width).reshape(anchors.shape)
             cand, cand_pairs = anchored_frames(anchors, exits, normals, start_frames[rest, :3, 2], centroid)
             got_pose, got_width, _, got_part, hit = _first_working(cand, cand_pairs, pts, labels, target, tree,
-                                                                   field, config)
+                                                                   field, config, part_probability)
             shorter = closing_lever(got_pose, centroid) <= LEVER_GAIN * lever[rest]
             hit &= ~long_lever[rest] | shorter
             sel = idx[rest[hit]]
@@ -271,7 +271,8 @@ CANDIDATE_CHUNK = 10  # candidate frames per grasp tried at once (memory: grasps
 
 
 def _first_working(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels: np.ndarray, target: int,
-                   tree: cKDTree, field: ObjectField | None, config: GripperConfig):
+                   tree: cKDTree, field: ObjectField | None, config: GripperConfig,
+                   part_probability: np.ndarray | None = None):
     """Per grasp, the first of its candidate frames (M, K, 4, 4) that works, tried a chunk at a time
     for the grasps still without one; pairs (M, K, 2, 3): each candidate's contact pair. Returns
     poses (M, 4, 4), widths (M,), codes (M,), on-part flags (M,) and found (M,); where nothing
@@ -285,7 +286,8 @@ def _first_working(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels:
             break
         chunk = slice(start, start + CANDIDATE_CHUNK)
         got_pose, got_width, got_code, got_part = _try_candidates(cand[todo, chunk], pairs[todo, chunk], pts,
-                                                                  labels, target, tree, field, config)
+                                                                  labels, target, tree, field, config,
+                                                                  part_probability)
         ok = got_code == 5
         pick = np.where(ok.any(1), ok.argmax(1), 0)
         rows = np.arange(len(todo))
@@ -298,7 +300,8 @@ def _first_working(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels:
 
 
 def _try_candidates(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels: np.ndarray, target: int,
-                    tree: cKDTree, field: ObjectField | None, config: GripperConfig):
+                    tree: cKDTree, field: ObjectField | None, config: GripperConfig,
+                    part_probability: np.ndarray | None = None):
     """Candidate frames (M, C, 4, 4) with contact pairs (M, C, 2, 3): their frames with the origin at
     the jaws' middle, widths (M, C) m, codes (M, C) (``STATUSES_BY_CODE``) and on-part flags (M, C)."""
     m, c = cand.shape[:2]
@@ -312,6 +315,8 @@ def _try_candidates(cand: np.ndarray, pairs: np.ndarray, pts: np.ndarray, labels
     width = hi - lo + config.width_margin
     fits = width <= config.max_width
     part_ok = labels[tree.query(flat[:, :3, 3])[1]] == target
+    if part_probability is not None and config.min_part_confidence > 0 and part_ok.any():
+        part_ok[part_ok] = closing_confidence(flat[part_ok], tree, part_probability) >= config.min_part_confidence
     free = np.zeros(len(flat), dtype=bool)
     test = fits & part_ok
     if test.any():

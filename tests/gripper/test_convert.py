@@ -105,6 +105,22 @@ def test_part_confidence_is_the_part_probability_around_the_closing_point(box_po
     assert _one(box_points, verts, joints).part_confidence is None  # not asked for
 
 
+def test_a_doubtful_part_under_the_closing_point_is_off_part(box_points):
+    verts, joints = pinch(THUMB, FINGERS)
+    labels = np.zeros(len(box_points), np.int64)
+    field = build_object_field(box_points)
+    doubtful = np.full(len(box_points), 0.55)  # labelled the part, but barely
+    strict = gripper_grasps(verts, joints, box_points, labels, ("body",), "body", field,
+                            part_probability=doubtful)
+    assert strict.status.tolist() == ["off_part"] and not strict.valid[0]
+    lenient = gripper_grasps(verts, joints, box_points, labels, ("body",), "body", field,
+                             GripperConfig(min_part_confidence=0.0), part_probability=doubtful)
+    assert lenient.status.tolist() == ["ok"] and lenient.part_confidence[0] == pytest.approx(0.55)
+    sure = gripper_grasps(verts, joints, box_points, labels, ("body",), "body", field,
+                          part_probability=np.full(len(box_points), 0.9))
+    assert sure.status.tolist() == ["ok"]
+
+
 def test_a_wall_behind_the_object_turns_the_approach_aside(box_points):
     # the hand's palm comes from behind (-z), through a wall: the gripper comes in from a side instead
     wall = box_cloud((0.5, 0.5, 0.004), centre=(0.0, 0.0, -0.06))
