@@ -73,6 +73,12 @@ def condition_index(cond: torch.Tensor, num: int) -> torch.Tensor | None:
     raise ValueError(f"cond has {cond.shape[0]} rows; expected 1 or {num}")
 
 
+# Up to this many distinct contexts (a sampling run's prompt and its part-free twin) are attended
+# one at a time instead of copying a context's keys and values for every query row; training
+# batches, with a context per cloud, gather them.
+GROUPED_CONTEXTS = 4
+
+
 class Attention(nn.Module):
     """Multi-head attention whose keys/values may be shared by several queries.
 
@@ -109,11 +115,26 @@ class Attention(nn.Module):
         q = self.q(x)
         if k.shape[0] == 1:  # one shared condition: every query row attends to the same keys
             y = torch.nn.functional.scaled_dot_product_attention(self._split(q.reshape(1, b * n, c)), k, v)
+        elif index is not None and k.shape[0] <= GROUPED_CONTEXTS:
+            return self.out(self._grouped(q, k, v, index))
         else:
             if index is not None:
                 k, v = k[index], v[index]
             y = torch.nn.functional.scaled_dot_product_attention(self._split(q), k, v)
         return self.out(y.transpose(1, 2).reshape(b, n, c))
+
+    def _grouped(self, q: torch.Tensor, k: torch.Tensor, v: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
+        """Attention (B, K, C) of projected queries q (B, K, C) whose rows share a few contexts: the
+        rows of each context attend as one sequence, so its keys are not copied for every row."""
+        b, n, c = q.shape
+        y = torch.empty_like(q)
+        for row in range(k.shape[0]):
+            sel = (index == row).nonzero().squeeze(1)
+            if len(sel):
+                part = torch.nn.functional.scaled_dot_product_attention(
+                    self._split(q.index_select(0, sel).reshape(1, len(sel) * n, c)), k[row:row + 1], v[row:row + 1])
+                y.index_copy_(0, sel, part.transpose(1, 2).reshape(len(sel), n, c))
+        return y
 
     def forward(self, x: torch.Tensor, context: torch.Tensor, index: torch.Tensor | None = None) -> torch.Tensor:
         return self.attend(x, self.project(context), index)

@@ -36,6 +36,24 @@ def test_shared_keys_values_equal_repeated_context():
     assert torch.allclose(att(x, ctx, idx), att(x, ctx[idx]), atol=1e-6)
 
 
+def test_few_contexts_attended_one_at_a_time_equal_the_gathered_keys(monkeypatch):
+    from t2g_core.models import blocks
+
+    torch.manual_seed(1)
+    att = Attention(16, 2)
+    x = torch.randn(7, 3, 16, requires_grad=True)
+    ctx = torch.randn(2, 5, 16)
+    idx = torch.tensor([1, 0, 1, 1, 0, 1, 1])  # a guided sampling run: prompt and part-free rows
+    kv = att.project(ctx)
+    grouped = att.attend(x, kv, idx)
+    (g_grouped,) = torch.autograd.grad(grouped.square().sum(), x)
+    monkeypatch.setattr(blocks, "GROUPED_CONTEXTS", 0)  # every row gets its context's keys copied
+    gathered = att.attend(x, kv, idx)
+    (g_gathered,) = torch.autograd.grad(gathered.square().sum(), x)
+    torch.testing.assert_close(grouped, gathered, rtol=0, atol=1e-6)
+    torch.testing.assert_close(g_grouped, g_gathered, rtol=0, atol=1e-5)
+
+
 def test_segnet_outputs_two_logits_per_point(tiny_model, random_text):
     m = tiny_model("segnet")
     out = m(torch.randn(3, 64, 3) * 0.05, random_text(3))
