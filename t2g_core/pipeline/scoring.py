@@ -76,8 +76,17 @@ def contact_pairs(vertices: np.ndarray, points: np.ndarray) -> tuple[np.ndarray,
     """(grasp, point) index pairs, each once: the cloud points (N, 3) m within ``CONTACT_M`` of any
     vertex of each grasp (vertices (G, V, 3) m), as two (K,) int arrays sorted by grasp."""
     v_count = vertices.shape[1]
-    near = cKDTree(vertices.reshape(-1, 3)).sparse_distance_matrix(cKDTree(points), CONTACT_M, output_type="ndarray")
-    touched = np.unique((near["i"] // v_count) * len(points) + near["j"])
+    flat = vertices.reshape(-1, 3)
+    cloud = cKDTree(points)
+    # Only the vertices with a cloud point this close can touch one (a few percent of a hand's):
+    # one nearest-point query sorts them out, and the pair search runs on them alone.
+    dist, _ = cloud.query(flat, distance_upper_bound=CONTACT_M * (1.0 + 1e-6))
+    near = np.flatnonzero(np.isfinite(dist))
+    if not len(near):
+        empty = np.zeros(0, dtype=np.int64)
+        return empty, empty
+    pairs = cKDTree(flat[near]).sparse_distance_matrix(cloud, CONTACT_M, output_type="ndarray")
+    touched = np.unique((near[pairs["i"]] // v_count) * len(points) + pairs["j"])
     return touched // len(points), touched % len(points)
 
 

@@ -18,6 +18,7 @@ def test_contact_counts_match_brute_force_distances():
     want = np.stack([np.bincount(labels[t], minlength=4) for t in touched])
     np.testing.assert_array_equal(counts, want)
     assert counts[:6].sum() > 0 and counts[6].sum() == 0 and counts[:, 3].sum() == 0
+    assert not contact_counts(vertices + 1.0, points, labels, 4).any()  # no hand near: no pair at all
 
 
 def test_rank_key_prefers_the_part_then_less_penetration():
