@@ -69,9 +69,10 @@ def hand_contacts(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray, 
     tree = cKDTree(pts) if tree is None else tree
     g_count, n_fingers = len(verts), len(FINGERS)
     tips = joints[:, _TIPS]                                                # (G, 5, 3)
-    to_tip = np.linalg.norm(verts[:, :, None] - tips[:, None], axis=-1)   # (G, V, 5)
+    # squared distances summed coordinate by coordinate: no (G, V, 5, 3) difference array
+    to_tip = sum((verts[:, :, None, k] - tips[:, None, :, k]) ** 2 for k in range(3))   # (G, V, 5) m^2
     finger = to_tip.argmin(-1)
-    g, v = np.nonzero(to_tip.min(-1) <= TIP_RADIUS_M)
+    g, v = np.nonzero(to_tip.min(-1) <= TIP_RADIUS_M ** 2)
     f = finger[g, v]
     dist, idx = tree.query(verts[g, v])
     # per (grasp, finger): the skin vertex nearest to the cloud
