@@ -192,7 +192,8 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     ``part`` moves to the nearest point that is) the candidates of ``candidate_frames`` are
     tried in order; each one's origin moves along x to the middle of its ``jaw_span`` and its
     width is that span plus ``config.width_margin``. The first candidate that fits the gripper, whose centre's nearest
-    cloud point lies on ``part`` and whose swept volume is free (``collision_free``, with
+    cloud point lies on ``part`` (and, with ``part_probability``, where the mean probability of ``part`` around the
+    centre is at least ``config.min_part_confidence``; ``on_part`` reports both) and whose swept volume is free (``collision_free``, with
     ``field``'s signed distance when given) is the grasp. When none is, the frames closing along the
     part's normal near the centre (``antipodal``: a mug's wall, a pan's rim) are tried the same way;
     when none of those is either, the unturned candidate is returned with the reason. A working

@@ -74,8 +74,8 @@ def condition_index(cond: torch.Tensor, num: int) -> torch.Tensor | None:
 
 
 # Up to this many distinct contexts (a sampling run's prompt and its part-free twin) are attended
-# one at a time instead of copying a context's keys and values for every query row; training
-# batches, with a context per cloud, gather them.
+# one at a time instead of copying a context's keys and values for every query row; batches with
+# more contexts (training's, one per cloud and prompt) gather them.
 GROUPED_CONTEXTS = 4
 
 
@@ -128,12 +128,16 @@ class Attention(nn.Module):
         rows of each context attend as one sequence, so its keys are not copied for every row."""
         b, n, c = q.shape
         y = torch.empty_like(q)
+        covered = 0
         for row in range(k.shape[0]):
             sel = (index == row).nonzero().squeeze(1)
             if len(sel):
                 part = torch.nn.functional.scaled_dot_product_attention(
                     self._split(q.index_select(0, sel).reshape(1, len(sel) * n, c)), k[row:row + 1], v[row:row + 1])
                 y.index_copy_(0, sel, part.transpose(1, 2).reshape(len(sel), n, c))
+                covered += len(sel)
+        if covered != b:  # as the gather would, refuse an index naming no context row
+            raise IndexError(f"index names context rows outside 0..{k.shape[0] - 1}")
         return y
 
     def forward(self, x: torch.Tensor, context: torch.Tensor, index: torch.Tensor | None = None) -> torch.Tensor:

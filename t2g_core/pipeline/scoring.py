@@ -79,7 +79,8 @@ def contact_pairs(vertices: np.ndarray, points: np.ndarray) -> tuple[np.ndarray,
     flat = vertices.reshape(-1, 3)
     cloud = cKDTree(points)
     # Only the vertices with a cloud point this close can touch one (a few percent of a hand's):
-    # one nearest-point query sorts them out, and the pair search runs on them alone.
+    # one nearest-point query sorts them out, and the pair search runs on them alone. The query's
+    # bound excludes its boundary, the pair search includes it: the bound is a hair wider.
     dist, _ = cloud.query(flat, distance_upper_bound=CONTACT_M * (1.0 + 1e-6))
     near = np.flatnonzero(np.isfinite(dist))
     if not len(near):

@@ -161,9 +161,8 @@ class SegNetObjective(nn.Module):
         nll = nn.functional.nll_loss(logits.log_softmax(-1).flatten(0, 1), b.masks.flatten().long())
         if self.dice_weight == 0:
             return nll, {"loss": nll.item()}
-        dice = soft_dice_loss(logits.softmax(-1)[..., 1], b.masks)
-        loss = nll + self.dice_weight * dice
-        return loss, {"loss": loss.item(), "nll": nll.item(), "dice": dice.item()}
+        loss = nll + self.dice_weight * soft_dice_loss(logits.softmax(-1)[..., 1], b.masks)
+        return loss, {"loss": loss.item()}
 
     @torch.no_grad()
     def iou(self, b: PartBatch) -> torch.Tensor:

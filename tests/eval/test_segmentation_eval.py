@@ -146,6 +146,9 @@ def test_cli_writes_json_and_markdown(seg_data, checkpoints, tmp_path, capsys):
         assert row["n"] >= 3 and 0.0 <= row["mean_iou"] <= 1.0, name  # 4 (object, part) pairs in all
     text = (out / "seg.md").read_text()
     assert "| condition | mean IoU | std | n |" in text and "| template |" in text and "| knife |" in text
+    assert set(res["per_part"]) == {"mug", "knife"} and set(res["per_part"]["knife"]) == {"blade", "handle"}
+    blade = res["per_part"]["knife"]["blade"]["template"]["mean_iou"]
+    assert "## Mean IoU per part" in text and f"| knife | blade | {blade:.3f} |" in text
     assert text in capsys.readouterr().out
 
     assert main(["eval", "--segmentation", "--data", str(seg_data), "--checkpoints", str(checkpoints),

@@ -121,6 +121,19 @@ def test_a_doubtful_part_under_the_closing_point_is_off_part(box_points):
     assert sure.status.tolist() == ["ok"]
 
 
+def test_a_doubtful_closing_point_gives_way_to_a_surer_one(box_points):
+    verts, joints = pinch(THUMB, FINGERS)
+    labels = np.zeros(len(box_points), np.int64)
+    field = build_object_field(box_points)
+    prob = np.where(box_points[:, 1] > 0.01, 0.95, 0.3)  # sure of the part only on the +y side
+    lenient = gripper_grasps(verts, joints, box_points, labels, ("body",), "body", field,
+                             GripperConfig(min_part_confidence=0.0), part_probability=prob)
+    strict = gripper_grasps(verts, joints, box_points, labels, ("body",), "body", field, part_probability=prob)
+    assert lenient.status.tolist() == strict.status.tolist() == ["ok"]
+    assert lenient.part_confidence[0] < 0.6 <= strict.part_confidence[0]
+    assert strict.poses[0, 1, 3] > lenient.poses[0, 1, 3] + 0.005  # moved towards the sure side
+
+
 def test_a_wall_behind_the_object_turns_the_approach_aside(box_points):
     # the hand's palm comes from behind (-z), through a wall: the gripper comes in from a side instead
     wall = box_cloud((0.5, 0.5, 0.004), centre=(0.0, 0.0, -0.06))

@@ -42,16 +42,23 @@ def test_few_contexts_attended_one_at_a_time_equal_the_gathered_keys(monkeypatch
     torch.manual_seed(1)
     att = Attention(16, 2)
     x = torch.randn(7, 3, 16, requires_grad=True)
-    ctx = torch.randn(2, 5, 16)
+    ctx = torch.randn(3, 5, 16, requires_grad=True)  # row 2: a context no query uses
     idx = torch.tensor([1, 0, 1, 1, 0, 1, 1])  # a guided sampling run: prompt and part-free rows
-    kv = att.project(ctx)
-    grouped = att.attend(x, kv, idx)
-    (g_grouped,) = torch.autograd.grad(grouped.square().sum(), x)
+    wrt = [x, ctx, *att.parameters()]
+
+    def run():
+        out = att(x, ctx, idx)
+        return out, torch.autograd.grad(out.square().sum(), wrt)
+
+    grouped, g_grouped = run()
     monkeypatch.setattr(blocks, "GROUPED_CONTEXTS", 0)  # every row gets its context's keys copied
-    gathered = att.attend(x, kv, idx)
-    (g_gathered,) = torch.autograd.grad(gathered.square().sum(), x)
+    gathered, g_gathered = run()
     torch.testing.assert_close(grouped, gathered, rtol=0, atol=1e-6)
-    torch.testing.assert_close(g_grouped, g_gathered, rtol=0, atol=1e-5)
+    for a, b in zip(g_grouped, g_gathered):
+        torch.testing.assert_close(a, b, rtol=1e-5, atol=1e-5)
+    monkeypatch.setattr(blocks, "GROUPED_CONTEXTS", 4)
+    with pytest.raises(IndexError):
+        att(x, ctx, torch.tensor([0, 1, 2, 3, 0, 1, 2]))  # row 3 does not exist
 
 
 def test_segnet_outputs_two_logits_per_point(tiny_model, random_text):

@@ -202,10 +202,41 @@ def test_soft_dice_weighs_a_small_part_like_a_large_one():
     assert soft_dice_loss(torch.zeros(1, 100), torch.zeros(1, 100, dtype=torch.bool)).item() == 0.0
 
 
+def test_segnet_objective_adds_the_weighted_dice_loss():
+    from t2g_core.models.text_encoder import TextBatch
+    from t2g_core.training.objectives import PartBatch, SegNetObjective, soft_dice_loss
+
+    from types import SimpleNamespace
+
+    class Logits(torch.nn.Module):  # a stand-in TextSegNet: fixed logits per point
+        cfg = SimpleNamespace(condition=SimpleNamespace(point=SimpleNamespace(use_normals=False)))
+
+        def __init__(self, logits):
+            super().__init__()
+            self.logits = logits
+
+        def forward(self, points, text, normals=None):
+            return self.logits
+
+    torch.manual_seed(0)
+    logits = torch.randn(3, 20, 2)
+    masks = torch.rand(3, 20) < 0.2
+    batch = PartBatch(torch.zeros(3, 20, 3), torch.zeros(3, 20, 3), masks,
+                      TextBatch(torch.zeros(3, 1, 2), torch.ones(3, 1, dtype=torch.bool), torch.zeros(3, 2)))
+    base, _ = SegNetObjective(Logits(logits))(batch)
+    weighted, stats = SegNetObjective(Logits(logits), dice_weight=2.0)(batch)
+    dice = soft_dice_loss(logits.softmax(-1)[..., 1], masks)
+    assert dice > 0.1
+    assert weighted.item() == pytest.approx(base.item() + 2.0 * dice.item(), rel=1e-6)
+    assert stats["loss"] == pytest.approx(weighted.item())
+    with pytest.raises(ValueError, match="dice_weight"):
+        SegNetObjective(Logits(logits), dice_weight=-0.5)
+
+
 def test_segnet_training_with_the_dice_term_records_it(tiny_data, model_overrides, tmp_path):
     summary = train(options("segnet", tiny_data, tmp_path, model_overrides, epochs=2, batch_size=4, lr=1e-3,
                             dice_weight=1.0))
-    assert summary["epochs"][-1]["train_loss"] > 0
     assert load_checkpoint(tmp_path / "model.pt")[1]["dice_weight"] == 1.0
+    assert load_checkpoint(tmp_path / "model.pt")[1]["kind"] == "segnet"
     with pytest.raises(InputError, match="dice-weight"):
         train(options("segnet", tiny_data, tmp_path / "bad", model_overrides, epochs=1, dice_weight=-1.0))
