@@ -25,6 +25,7 @@ from msg_adapters.point_cloud2 import xyz_from_cloud
 from t2g_core.errors import InputError
 from t2g_core.geometry.sampling import subsample_points
 from t2g_core.grasp_set import GraspSet
+from t2g_core.gripper import GripperConfig
 
 __all__ = ["OUTPUTS", "RESULT", "STATUS", "GraspReply", "Output", "RequestOptions", "cloud_points", "failure",
            "no_cloud_error", "output_header", "serve"]
@@ -42,6 +43,10 @@ class RequestOptions:
     takes are subsampled.
     A prompt runs on a cloud received at most ``max_cloud_age_s`` before it,
     else on the first within ``cloud_wait_timeout_s`` after it.
+    ``gripper_*``: the robot's parallel-jaw gripper (``t2g_core.gripper.GripperConfig``'s
+    fields of those names, metres; a Franka Hand by default): its widest opening, finger
+    length, palm distance behind the grasp centre, and the segmenter confidence under which
+    a closing point does not count as on the named part.
     """
 
     num_grasps: int = 20
@@ -56,6 +61,10 @@ class RequestOptions:
     default_frame_id: str = "camera_link"
     joint_name_prefix: str = "rh_"
     marker_color_by: str = "rank"
+    gripper_max_width: float = GripperConfig.max_width
+    gripper_finger_depth: float = GripperConfig.finger_depth
+    gripper_palm_offset: float = GripperConfig.palm_offset
+    gripper_min_part_confidence: float = GripperConfig.min_part_confidence
 
     @classmethod
     def from_values(cls, values: Mapping[str, Any]) -> "RequestOptions":
@@ -67,9 +76,16 @@ class RequestOptions:
         return None if self.seed < 0 else self.seed
 
     @property
+    def gripper(self) -> GripperConfig:
+        """The gripper these options describe (InputError, saying why, for an impossible one)."""
+        return GripperConfig(max_width=self.gripper_max_width, finger_depth=self.gripper_finger_depth,
+                             palm_offset=self.gripper_palm_offset,
+                             min_part_confidence=self.gripper_min_part_confidence)
+
+    @property
     def pipeline_settings(self) -> dict[str, Any]:
-        """``synthesize`` keywords: the preset, and the settings that override it."""
-        out: dict[str, Any] = {"preset": self.preset}
+        """``synthesize`` keywords: the preset, the settings that override it and the gripper."""
+        out: dict[str, Any] = {"preset": self.preset, "gripper": self.gripper}
         if self.diffusion_steps > 0:
             out["diffusion_steps"] = self.diffusion_steps
         if self.opt_iterations >= 0:

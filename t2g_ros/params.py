@@ -179,4 +179,12 @@ GRASP_PARAMS: tuple[ParamSpec, ...] = (
               bounds=(100, 50_000_000)),
     ParamSpec("queue_size", 1, "prompts pending while one runs; a newer prompt pushes out the oldest",
               bounds=(1, 10)),
+    ParamSpec("gripper_max_width", _R.gripper_max_width, "the gripper's widest opening between its pads, m "
+              "(Franka Hand 0.08; Robotiq 2F-85 0.085, 2F-140 0.14)", bounds=(0.005, 0.5)),
+    ParamSpec("gripper_finger_depth", _R.gripper_finger_depth, "length of the gripper's fingers from its palm, m",
+              bounds=(0.005, 0.3)),
+    ParamSpec("gripper_palm_offset", _R.gripper_palm_offset, "distance from the grasp centre back to the "
+              "gripper's palm, m (less than gripper_finger_depth)", bounds=(0.001, 0.3)),
+    ParamSpec("gripper_min_part_confidence", _R.gripper_min_part_confidence, "a gripper grasp closes on the named "
+              "part only where the segmenter is at least this sure of it (0: its label alone)", bounds=(0.0, 1.0)),
 )

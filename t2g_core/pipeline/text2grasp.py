@@ -164,14 +164,15 @@ class Text2Grasp:
                    opt_iterations: int | None = None, diffusion_steps: int | None = None,
                    canonical_prompt: bool | None = None, candidates_per_grasp: int | None = None,
                    preset: str | None = None, eta: float | None = None,
-                   guidance: float | None = None) -> GraspSet:
+                   guidance: float | None = None, gripper: GripperConfig | None = None) -> GraspSet:
         """Grasps for ``prompt`` on ``points`` (N, 3) m, any frame; ranked best first (see scoring.rank_key).
 
         ``category`` is a hint when the prompt does not name the object. ``preset`` ("fast",
         "paper") takes that preset's sampler and optimiser settings for this call instead of the
         config's; ``diffusion_steps``, ``eta``, ``guidance``, ``opt_iterations``,
         ``candidates_per_grasp`` and ``canonical_prompt`` then override single ``PipelineConfig``
-        fields of those names.
+        fields of those names; ``gripper`` is the gripper of this call's gripper grasps (None: the
+        config's, which may be none).
         Raises ``InputError`` for bad input (message says what to change).
         """
         if not isinstance(num_grasps, (int, np.integer)) or not 1 <= int(num_grasps) <= 1024:
@@ -193,9 +194,11 @@ class Text2Grasp:
             sampling_schedule(self.generator.cfg.schedule, *sampling[:2])  # checks them before any work
             if sampling[2] is not None:
                 check_guidance(sampling[2])
+        if gripper is not None and not isinstance(gripper, GripperConfig):
+            raise InputError(f"gripper must be a t2g_core.gripper.GripperConfig, got {type(gripper).__name__}")
         with self._lock, _intra_op_threads(self.config.num_threads):
             return self._run(points, prompt, int(num_grasps), seed, category, optim, sampling, canonical_prompt,
-                             int(candidates))
+                             int(candidates), self.config.gripper if gripper is None else gripper)
 
     def segment(self, points, prompt: str, *, category: str | None = None, seed: int | None = None,
                 canonical_prompt: bool | None = None) -> PartMask:
@@ -211,7 +214,7 @@ class Text2Grasp:
     # ------------------------------------------------------------------ stages
     def _run(self, points, prompt, num, seed, category, optim: OptimConfig,
              sampling: tuple[int | None, float, float | None],
-             canonical: bool | None, candidates: int) -> GraspSet:
+             canonical: bool | None, candidates: int, gripper_config: GripperConfig | None) -> GraspSet:
         start = time.perf_counter()
         timings: dict[str, float] = {}
         clock = _Clock(timings)
@@ -254,9 +257,9 @@ class Text2Grasp:
                               part_probability=part_prob)
         order = np.argsort(-scores["score"], kind="stable")[:num]  # the best num of the candidates
         clock.lap("score")
-        gripper = None if self.config.gripper is None else gripper_grasps(
+        gripper = None if gripper_config is None else gripper_grasps(
             out.vertices.cpu().numpy()[order], out.joints.cpu().numpy()[order], sub, labels, part_names, part,
-            field, self.config.gripper, part_probability=part_prob)
+            field, gripper_config, part_probability=part_prob)
         clock.lap("gripper")
         timings["total"] = time.perf_counter() - start  # wall time: segment and field overlap diffusion
         o = torch.as_tensor(order, device=self.device)

@@ -347,6 +347,24 @@ def test_gripper_topics_follow_the_cloud_and_the_ranking(ros, probe, object_poin
         probe.set_params(NODE, {k: ros.FAST[k] for k in GRIPPER_SETTINGS})
 
 
+def test_the_gripper_parameters_reach_the_gripper_grasps(probe, object_points):
+    """A gripper that opens no wider than its 5 mm grasp margin takes nothing; an impossible gripper
+    gets an error result naming the setting to change, and the node serves on."""
+    assert all(r.successful for r in probe.set_params(NODE, {"gripper_max_width": 0.005}))
+    try:
+        res = probe.ask(PROMPT, cloud=_cloud(object_points["mug"]))
+        assert res["ok"] is True, res["error"]
+        statuses = {g["gripper"]["status"] for g in res["grasps"]}
+        assert not any(g["gripper"]["valid"] for g in res["grasps"]) and "too_wide" in statuses, statuses
+        assert all(r.successful for r in probe.set_params(NODE, {"gripper_max_width": 0.08,
+                                                                 "gripper_finger_depth": 0.02}))
+        bad = probe.ask(PROMPT + " (impossible gripper)", cloud=_cloud(object_points["mug"]))
+        assert bad["ok"] is False and "palm_offset" in bad["error"], bad["error"]
+    finally:
+        probe.set_params(NODE, {"gripper_max_width": 0.08, "gripper_finger_depth": 0.054})
+    assert probe.ask(PROMPT + " (after)", cloud=_cloud(object_points["mug"]))["ok"] is True
+
+
 @pytest.mark.parametrize("name,value,pattern", REFUSED, ids=[f"{n}={v!r}" for n, v, _ in REFUSED])
 def test_run_time_parameter_changes_are_validated(probe, name, value, pattern):
     (result,) = probe.set_params(NODE, {name: value})
