@@ -17,6 +17,7 @@ import argparse
 import json
 import time
 from collections import defaultdict
+from dataclasses import replace
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -24,6 +25,7 @@ from scipy.spatial import cKDTree
 from t2g_core import metrics
 from t2g_core.eval import requests
 from t2g_core.eval.objects import load_objects, resolve_data_dir
+from t2g_core.gripper import GripperConfig
 from t2g_core.pipeline import Text2Grasp
 
 
@@ -35,7 +37,10 @@ def main() -> int:
     ap.add_argument("--objects", type=int, default=None)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", default=None)
+    ap.add_argument("--gripper-max-width", type=float, default=GripperConfig.max_width,
+                    help=f"the gripper's widest opening, m (default {GripperConfig.max_width}, Franka-Hand-like)")
     args = ap.parse_args()
+    gripper = replace(GripperConfig(), max_width=args.gripper_max_width)
     start = time.perf_counter()
     objects = load_objects(resolve_data_dir(args.data), args.split, args.objects)
     pipe = Text2Grasp.from_pretrained()
@@ -49,7 +54,7 @@ def main() -> int:
             for part, name in enumerate(obj.part_names):
                 prompt = requests.prompt_for(obj, part, "template", args.seed, args.split)
                 res = pipe.synthesize(view.points, prompt, args.grasps,
-                                      requests.request_seed(obj, part, args.seed, args.split))
+                                      requests.request_seed(obj, part, args.seed, args.split), gripper=gripper)
                 grip = res.gripper
                 for s in grip.status:
                     statuses[str(s)] += 1
@@ -60,7 +65,8 @@ def main() -> int:
                 confidence[False].extend(grip.part_confidence[grip.valid & ~on_gt].tolist())
                 held = np.zeros(len(grip), dtype=bool)
                 if valid.any():
-                    held[valid] = metrics.gripper_hold(grip.poses[valid], grip.widths[valid], obj.mesh, cache=cache)
+                    held[valid] = metrics.gripper_hold(grip.poses[valid], grip.widths[valid], obj.mesh,
+                                                       config=gripper, cache=cache)
                 rows.append({"object": obj.obj_id, "category": obj.category, "part": name, "grasps": len(res),
                              "valid_on_part": int(valid.sum()), "held": int(held.sum()),
                              "mass_kg": round(metrics.object_mass_kg(obj.mesh, cache=cache), 3)})
