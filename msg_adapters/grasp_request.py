@@ -121,7 +121,7 @@ OUTPUTS: tuple[Output, ...] = (
            lambda g, h, o: grasp_markers_cdr(g, h, color_by=o.marker_color_by)),
     Output("grasps/gripper_poses", "geometry_msgs/msg/PoseArray", True, lambda g, h, o: gripper_pose_array(g, h)),
     Output("grasps/gripper_markers", "visualization_msgs/msg/MarkerArray", True,
-           lambda g, h, o: gripper_markers_cdr(g, h)),
+           lambda g, h, o: gripper_markers_cdr(g, h, o.gripper)),
     Output(STATUS, "diagnostic_msgs/msg/DiagnosticArray", False),
 )
 

@@ -108,3 +108,22 @@ def test_marker_bytes_decode_to_the_message_rclpy_builds(header):
     assert from_cdr(gripper_markers_cdr(gs, header), MarkerArray) == from_cdr(reference, MarkerArray)
     assert len(gripper_markers_cdr(gs, header)) == len(reference)
     assert [m.action for m in gripper_markers(make_grasps(), header).markers] == [Marker.DELETEALL]
+
+
+def test_a_request_draws_the_gripper_it_was_given(header):
+    from msg_adapters.cdr import from_cdr
+    from msg_adapters.grasp_request import GraspReply, RequestOptions
+    from visualization_msgs.msg import MarkerArray
+
+    gs = _with_gripper()
+    result = grasp_result(gs, request_id="r", frame_id=header.frame_id, stamp=header.stamp)
+    opts = RequestOptions(gripper_finger_depth=0.09, gripper_palm_offset=0.07)
+    outputs = dict(GraspReply("r", header, result, "OK", "", gs, opts).outputs(0.1, "node"))
+    boxes = from_cdr(outputs["grasps/gripper_markers"], MarkerArray).markers[1:]
+    finger, palm = boxes[0], boxes[2]
+    assert finger.scale.z == pytest.approx(0.09)  # the long fingers asked for, not the default 0.054
+    # the palm sits palm_offset behind the grasp centre, along the approach axis (the pose's z)
+    pose = gs.gripper.poses[0]
+    back = pose[:3, :3].T @ (np.array([palm.pose.position.x, palm.pose.position.y, palm.pose.position.z])
+                             - pose[:3, 3])
+    assert back[2] == pytest.approx(-0.07 - 0.5 * GripperConfig().palm_size[2])
