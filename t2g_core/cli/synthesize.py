@@ -55,6 +55,8 @@ def register(sub) -> None:
     p.add_argument("--top", type=int, default=4, help="grasps drawn in the picture and the GLB")
     p.add_argument("--gripper", action="store_true",
                    help="also draw each grasp's parallel-jaw gripper grasp in the picture and the GLB")
+    p.add_argument("--gripper-max-width", type=float, default=None, metavar="M",
+                   help="the gripper's widest opening in metres (default: the Franka-Hand-like 0.08)")
     p.set_defaults(func=run_synthesize)
     s = sub.add_parser("segment", help="the part a prompt names, as a per-point mask (TextSegNet)")
     add_input_args(s)
@@ -62,11 +64,13 @@ def register(sub) -> None:
 
 
 def run_synthesize(args) -> int:
+    from t2g_core.gripper import GripperConfig
     from t2g_core.viz.grasps import export_grasps_glb, render_grasps
 
     points = load_input(args)
+    gripper = None if args.gripper_max_width is None else GripperConfig(max_width=args.gripper_max_width)
     gs = load_pipeline(args).synthesize(points, args.prompt, args.num, seed=args.seed, category=args.category,
-                                          guidance=args.guidance)
+                                          guidance=args.guidance, gripper=gripper)
     out = Path(args.out)
     png = render_grasps(gs, out / "grasps.png", top=args.top, gripper=args.gripper)
     glb = export_grasps_glb(gs, out / "grasps.glb", top=args.top, gripper=args.gripper)

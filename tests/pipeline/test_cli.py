@@ -19,6 +19,17 @@ def test_synthesize_from_points_writes_png_glb_json(tmp_path, mug_cloud):
     assert d["part"] == "handle" and len(d["grasps"]) == 3
 
 
+def test_synthesize_makes_gripper_grasps_for_the_gripper_asked_for(tmp_path, mug_cloud, capsys):
+    pts = tmp_path / "cloud.npy"
+    np.save(pts, mug_cloud)
+    base = ["synthesize", "--points", str(pts), "--prompt", "grasp the handle of the mug", "--num", "3",
+            "--seed", "0", "--out", str(tmp_path / "o")]
+    assert main(base + ["--gripper-max-width", "0.005", "--json", str(tmp_path / "narrow.json")]) == 0
+    narrow = json.loads((tmp_path / "narrow.json").read_text())
+    assert {g["gripper"]["status"] for g in narrow["grasps"]} <= {"too_wide", "no_contact"}
+    assert main(base + ["--gripper-max-width", "-1"]) == 2 and "max_width" in capsys.readouterr().err
+
+
 def test_synthesize_bad_prompt_exits_2(tmp_path, mug_cloud, capsys):
     pts = tmp_path / "cloud.npy"
     np.save(pts, mug_cloud)
