@@ -9,6 +9,7 @@ import json
 import os
 import random
 import signal
+import struct
 import subprocess
 import sys
 import threading
@@ -39,6 +40,16 @@ LATCHED = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durabili
 RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 # Small settings so a request takes well under a second on two CPU cores.
 FAST = {"num_grasps": 2, "diffusion_steps": 4, "opt_iterations": 3, "seed": 0}
+
+
+def header_stamp(msg) -> tuple[int, int] | None:
+    """(sec, nanosec) of a message's header; for a raw MarkerArray (CDR bytes), its first marker's."""
+    if isinstance(msg, (bytes, bytearray)):
+        # encapsulation (4 bytes), the array's length (uint32), then the first marker's int32 sec, uint32 nanosec
+        if len(msg) < 16 or struct.unpack_from("<I", msg, 4)[0] == 0:
+            return None
+        return struct.unpack_from("<iI", msg, 8)
+    return (msg.header.stamp.sec, msg.header.stamp.nanosec)
 
 
 def module_cmd(module: str, *ros_args: str) -> list[str]:
@@ -171,6 +182,21 @@ class Probe:
             if not self.cond.wait_for(lambda: len(self.msgs[topic]) >= n, timeout):
                 raise AssertionError(f"{topic}: {len(self.msgs[topic])} messages after {timeout} s, expected {n}")
             return list(self.msgs[topic][:n])
+
+    def wait_stamped(self, topic: str, after: int, stamp: tuple[int, int], timeout: float = 30.0):
+        """The first message on ``topic`` past its first ``after`` whose header stamp is ``stamp``
+        (sec, nanosec): a request's output, not a late one of the request before it."""
+        with self.cond:
+            found = []
+
+            def ready() -> bool:
+                found[:] = [m for m in self.msgs[topic][after:] if header_stamp(m) == stamp][:1]
+                return bool(found)
+
+            if not self.cond.wait_for(ready, timeout):
+                seen = [header_stamp(m) for m in self.msgs[topic][after:]]
+                raise AssertionError(f"{topic}: no message stamped {stamp} after {timeout} s (stamps: {seen})")
+            return found[0]
 
     def wait_matched(self, pubs: tuple[str, ...], subs: tuple[str, ...], nodes: tuple[str, ...],
                      timeout: float = 30.0) -> None:

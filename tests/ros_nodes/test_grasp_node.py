@@ -102,9 +102,9 @@ def test_good_request_publishes_every_output_with_the_cloud_header(probe, object
     assert {"penetration_cm", "contact_part"} <= set(g0["scores"])
     assert res["timings"]
 
-    joints = probe.wait("/grasps/joint_states", counts["/grasps/joint_states"] + 1)[-1]
-    poses = probe.wait("/grasps/poses", counts["/grasps/poses"] + 1)[-1]
-    markers = from_cdr(probe.wait("/grasps/markers", counts["/grasps/markers"] + 1)[-1], MarkerArray)
+    joints, poses, raw = (probe.wait_stamped(t, counts[t], (sec, 5))
+                          for t in ("/grasps/joint_states", "/grasps/poses", "/grasps/markers"))
+    markers = from_cdr(raw, MarkerArray)
     for header in (joints.header, poses.header, *[m.header for m in markers.markers]):
         assert (header.frame_id, header.stamp.sec, header.stamp.nanosec) == ("cam_optical", sec, 5)
     assert joints.name[0] == "rh_wrist_rx" and len(joints.name) == 51
@@ -314,9 +314,9 @@ def test_gripper_topics_follow_the_cloud_and_the_ranking(ros, probe, object_poin
         cloud = _cloud(object_points["mug"], frame_id=frame_id)
         res = probe.ask(PROMPT, cloud=cloud, timeout=120)
         assert res["ok"] is True, res["error"]
-        poses = probe.wait(POSES, before[POSES] + 1)[-1]
-        markers = from_cdr(probe.wait(MARKERS, before[MARKERS] + 1)[-1], MarkerArray)  # the probe takes them raw
         stamp = (cloud.header.stamp.sec, cloud.header.stamp.nanosec)
+        poses = probe.wait_stamped(POSES, before[POSES], stamp)
+        markers = from_cdr(probe.wait_stamped(MARKERS, before[MARKERS], stamp), MarkerArray)  # the probe takes them raw
         for header in (poses.header, *[m.header for m in markers.markers]):
             assert (header.frame_id, header.stamp.sec, header.stamp.nanosec) == (frame_id, *stamp)
 
