@@ -143,6 +143,7 @@ def grasp_result(grasps: GraspSet, *, request_id: str, frame_id: str, stamp: Tim
         "error": None,
         "timings": body["timings"],
         "grasps": body["grasps"],
+        **({"gripper": body["gripper"]} if "gripper" in body else {}),
     }
 
 

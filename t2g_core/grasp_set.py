@@ -84,8 +84,9 @@ class GraspSet:
         Each grasp: rank, pose [48], betas [10], transl [3] (m), fingers [5],
         wrist_pose {position [3] m, orientation_xyzw [4]}, scores {...} and, when the set has
         gripper grasps, gripper {valid, status, width (m), part_confidence (0..1 or null),
-        pose {position [3] m, orientation_xyzw [4]}} (``t2g_core.gripper``'s convention). Meshes are left out (they
-        are large); non-finite numbers become null.
+        pose {position [3] m, orientation_xyzw [4]}} (``t2g_core.gripper``'s convention), and then
+        ``gripper``: the ``GripperConfig`` they were made for (when recorded). Meshes are left out
+        (they are large); non-finite numbers become null.
         """
         positions, quats = self.wrist_poses()
         grasps = [{
@@ -108,11 +109,14 @@ class GraspSet:
                     "pose": {"position": _floats(g_pos[g]), "orientation_xyzw": _floats(g_quat[g])}
                     if np.isfinite(self.gripper.poses[g]).all() else None,
                 }
-        return {
+        out = {
             "prompt": self.prompt, "part": self.part, "category": self.category, "hand": self.hand,
             "timings": {k: json_value(float(v)) for k, v in self.timings.items()},
             "grasps": grasps,
         }
+        if self.gripper is not None and self.gripper.config is not None:
+            out["gripper"] = self.gripper.gripper_dict()
+        return out
 
 
 def json_value(value: Any) -> Any:

@@ -250,7 +250,7 @@ def gripper_grasps(vertices: np.ndarray, joints: np.ndarray, points: np.ndarray,
     status = np.asarray(STATUSES_BY_CODE, dtype=object)[code]
     confidence = None if part_probability is None else closing_confidence(poses, tree, part_probability)
     return GripperGrasps(poses=poses, widths=widths, valid=status == "ok", status=status, on_part=on_part,
-                         part_confidence=confidence)
+                         part_confidence=confidence, config=config)
 
 
 CONFIDENCE_POINTS = 8  # cloud points around a closing point whose part probability is averaged

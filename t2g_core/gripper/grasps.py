@@ -1,10 +1,12 @@
 """``GripperGrasps``: one parallel-jaw grasp per hand grasp, in the hand grasps' rank order."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 from scipy.spatial.transform import Rotation
+
+from t2g_core.gripper.config import GripperConfig
 
 # Why a gripper grasp is not valid ("ok": it is): no finger but the thumb touches, wider than the
 # gripper opens, closing point off the named part, fingers or palm hit the cloud.
@@ -22,7 +24,8 @@ class GripperGrasps:
     objects, one of ``STATUSES``. on_part: (G,) bool, the closing point lies on the named part.
     part_confidence: (G,) in [0, 1], the segmenter's mean probability of the named part at the
     cloud points nearest the closing point (NaN where no pose), or None when it was not given: an
-    ``ok`` grasp on a part the segmenter was unsure of has a low one.
+    ``ok`` grasp on a part the segmenter was unsure of has a low one. config: the gripper they
+    were made for (None: not recorded).
     """
 
     poses: np.ndarray
@@ -31,6 +34,7 @@ class GripperGrasps:
     status: np.ndarray
     on_part: np.ndarray
     part_confidence: np.ndarray | None = None
+    config: GripperConfig | None = None
 
     def __len__(self) -> int:
         return int(self.widths.shape[0])
@@ -39,7 +43,7 @@ class GripperGrasps:
         """The grasps at ``index`` (a slice, indices or a mask) as a new set."""
         return GripperGrasps(self.poses[index], self.widths[index], self.valid[index], self.status[index],
                              self.on_part[index],
-                             None if self.part_confidence is None else self.part_confidence[index])
+                             None if self.part_confidence is None else self.part_confidence[index], self.config)
 
     def positions_quaternions(self) -> tuple[np.ndarray, np.ndarray]:
         """Origins (G, 3) m and orientations (G, 4) as unit quaternions x, y, z, w (NaN where no pose)."""
@@ -49,6 +53,12 @@ class GripperGrasps:
         if ok.any():
             quats[ok] = Rotation.from_matrix(rot[ok]).as_quat()
         return self.poses[:, :3, 3].copy(), quats
+
+    def gripper_dict(self) -> dict | None:
+        """The gripper they were made for, JSON-ready (metres; tuples as lists), or None."""
+        if self.config is None:
+            return None
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self.config).items()}
 
     @property
     def ranks(self) -> np.ndarray:

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from t2g_core.grasp_set import GraspSet
-from t2g_core.gripper import gripper_mesh
+from t2g_core.gripper import GripperConfig, gripper_mesh
 from t2g_core.viz import palette
 from t2g_core.viz.export import export_glb
 from t2g_core.viz.grid import render_grid
@@ -28,7 +28,7 @@ def _grippers(gs: GraspSet, rank: int) -> list:
     grip = gs.gripper
     if grip is None or not grip.valid[rank]:
         return []
-    verts, faces = gripper_mesh(grip.poses[rank], float(grip.widths[rank]))
+    verts, faces = gripper_mesh(grip.poses[rank], float(grip.widths[rank]), grip.config or GripperConfig())
     return [(verts, faces, GRIPPER_RGBA)]
 
 

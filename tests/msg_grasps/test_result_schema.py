@@ -34,6 +34,25 @@ def test_ok_error_and_gripper_results_are_valid(grasps, header):
     VALIDATOR.validate(json.loads(result_json(failed)))
 
 
+def test_the_gripper_a_result_was_made_for_is_in_it(header):
+    from dataclasses import asdict
+
+    from t2g_core.gripper import GripperConfig
+
+    gs = _with_gripper()
+    assert "gripper" not in _ok(gs, header)  # not recorded: not claimed
+    gs.gripper.config = GripperConfig(max_width=0.14, finger_depth=0.06, palm_offset=0.05)
+    res = _ok(gs, header)
+    VALIDATOR.validate(res)
+    assert res["gripper"]["max_width"] == 0.14 and res["gripper"]["min_part_confidence"] == 0.6
+    assert res["gripper"] == json.loads(json.dumps({k: list(v) if isinstance(v, tuple) else v
+                                                    for k, v in asdict(gs.gripper.config).items()}))
+    assert _ok(gs.top(2), header)["gripper"] == res["gripper"]  # the best few keep it
+    bad = copy.deepcopy(res)
+    bad["gripper"]["max_width"] = -1.0
+    assert not VALIDATOR.is_valid(bad)
+
+
 def test_more_properties_per_grasp_and_at_the_top_are_allowed(grasps, header):
     res = _ok(grasps, header)
     res["grasps"][0]["new_grasp_field"] = {"anything": [1, 2]}

@@ -354,6 +354,7 @@ def test_the_gripper_parameters_reach_the_gripper_grasps(probe, object_points):
     try:
         res = probe.ask(PROMPT, cloud=_cloud(object_points["mug"]))
         assert res["ok"] is True, res["error"]
+        assert res["gripper"]["max_width"] == pytest.approx(0.005)  # the result says which gripper
         statuses = {g["gripper"]["status"] for g in res["grasps"]}
         assert not any(g["gripper"]["valid"] for g in res["grasps"]) and "too_wide" in statuses, statuses
         assert all(r.successful for r in probe.set_params(NODE, {"gripper_max_width": 0.08,
