@@ -17,7 +17,6 @@ import argparse
 import json
 import time
 from collections import defaultdict
-from dataclasses import replace
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -40,7 +39,7 @@ def main() -> int:
     ap.add_argument("--gripper-max-width", type=float, default=GripperConfig.max_width,
                     help=f"the gripper's widest opening, m (default {GripperConfig.max_width}, Franka-Hand-like)")
     args = ap.parse_args()
-    gripper = replace(GripperConfig(), max_width=args.gripper_max_width)
+    gripper = GripperConfig(max_width=args.gripper_max_width)
     start = time.perf_counter()
     objects = load_objects(resolve_data_dir(args.data), args.split, args.objects)
     pipe = Text2Grasp.from_pretrained()

@@ -115,7 +115,7 @@ class GraspSet:
             "grasps": grasps,
         }
         if self.gripper is not None and self.gripper.config is not None:
-            out["gripper"] = self.gripper.gripper_dict()
+            out["gripper"] = self.gripper.config.to_json()
         return out
 
 

@@ -1,7 +1,7 @@
 """The parallel-jaw gripper's geometry and grasp margins (metres), Franka-Hand-like by default."""
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
@@ -65,6 +65,10 @@ class GripperConfig:
                              f"({self.finger_depth} m), else the fingers do not reach the grasp centre")
         if self.max_width <= 0 or self.finger_width <= 0 or self.finger_thickness <= 0:
             raise InputError("gripper max_width, finger_width and finger_thickness must be > 0")
+
+    def to_json(self) -> dict:
+        """The fields as JSON-native values (tuples as lists), metres and degrees."""
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
 
     @property
     def tip_z(self) -> float:

@@ -1,7 +1,7 @@
 """``GripperGrasps``: one parallel-jaw grasp per hand grasp, in the hand grasps' rank order."""
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -53,12 +53,6 @@ class GripperGrasps:
         if ok.any():
             quats[ok] = Rotation.from_matrix(rot[ok]).as_quat()
         return self.poses[:, :3, 3].copy(), quats
-
-    def gripper_dict(self) -> dict | None:
-        """The gripper they were made for, JSON-ready (metres; tuples as lists), or None."""
-        if self.config is None:
-            return None
-        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self.config).items()}
 
     @property
     def ranks(self) -> np.ndarray:
