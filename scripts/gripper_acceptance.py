@@ -34,6 +34,7 @@ def main() -> int:
     ap.add_argument("--split", default="test")
     ap.add_argument("--grasps", type=int, default=10, help="grasps per part prompt")
     ap.add_argument("--objects", type=int, default=None)
+    ap.add_argument("--categories", nargs="+", default=None, help="only these categories (default: all)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", default=None)
     ap.add_argument("--gripper-max-width", type=float, default=GripperConfig.max_width,
@@ -42,6 +43,8 @@ def main() -> int:
     gripper = GripperConfig(max_width=args.gripper_max_width)
     start = time.perf_counter()
     objects = load_objects(resolve_data_dir(args.data), args.split, args.objects)
+    if args.categories:
+        objects = [o for o in objects if o.category in args.categories]
     pipe = Text2Grasp.from_pretrained()
     rows = []
     statuses: dict[str, int] = defaultdict(int)
