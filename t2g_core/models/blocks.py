@@ -79,11 +79,41 @@ def condition_index(cond: torch.Tensor, num: int) -> torch.Tensor | None:
 GROUPED_CONTEXTS = 4
 
 
+@dataclass(frozen=True)
+class ContextGroups:
+    """The query rows of each of a few contexts, found once for a sampling run: finding them anew
+    in every layer and step would cost a device sync each time on a GPU.
+
+    rows: per context row p (in order), the long tensor of query rows that attend to it; size:
+    the number of query rows (B) in all.
+    """
+
+    rows: tuple[torch.Tensor, ...]
+    size: int
+
+    @classmethod
+    def of(cls, index: torch.Tensor, contexts: int) -> "ContextGroups":
+        """Groups of ``index`` (B,) long over ``contexts`` rows; IndexError where it names another row."""
+        rows = tuple((index == row).nonzero().squeeze(1) for row in range(contexts))
+        if sum(len(r) for r in rows) != len(index):  # as the gather would, refuse a row that is not there
+            raise IndexError(f"index names context rows outside 0..{contexts - 1}")
+        return cls(rows, len(index))
+
+
+def context_rows(index: torch.Tensor | None, contexts: int) -> "torch.Tensor | ContextGroups | None":
+    """What attention takes for query rows ``index`` (B,) of ``contexts`` context rows: their
+    ``ContextGroups`` when there are few contexts, else the index itself (None stays None)."""
+    if index is None or not 1 < contexts <= GROUPED_CONTEXTS:
+        return index
+    return ContextGroups.of(index, contexts)
+
+
 class Attention(nn.Module):
     """Multi-head attention whose keys/values may be shared by several queries.
 
     x: (B, K, C) queries; context: (P, M, C) keys/values; index: (B,) long row
-    of ``context`` for each query row, or None when P == B. Keys and values are
+    of ``context`` for each query row (or those rows already grouped, ``ContextGroups``), or
+    None when P == B. Keys and values are
     projected once per context row, so grasps that share a condition (one
     object, one prompt) share that cost; with a single context row the B
     query sequences are attended as one (the same result, one kernel call).
@@ -108,7 +138,7 @@ class Attention(nn.Module):
         return self._split(k), self._split(v)
 
     def attend(self, x: torch.Tensor, kv: tuple[torch.Tensor, torch.Tensor],
-               index: torch.Tensor | None = None) -> torch.Tensor:
+               index: "torch.Tensor | ContextGroups | None" = None) -> torch.Tensor:
         """Attention of queries x (B, K, C) to projected keys/values ``kv`` (``project``) -> (B, K, C)."""
         k, v = kv
         b, n, c = x.shape
@@ -116,28 +146,27 @@ class Attention(nn.Module):
         if k.shape[0] == 1:  # one shared condition: every query row attends to the same keys
             y = torch.nn.functional.scaled_dot_product_attention(self._split(q.reshape(1, b * n, c)), k, v)
         elif index is not None and k.shape[0] <= GROUPED_CONTEXTS:
-            return self.out(self._grouped(q, k, v, index))
+            groups = index if isinstance(index, ContextGroups) else ContextGroups.of(index, k.shape[0])
+            return self.out(self._grouped(q, k, v, groups))
         else:
             if index is not None:
                 k, v = k[index], v[index]
             y = torch.nn.functional.scaled_dot_product_attention(self._split(q), k, v)
         return self.out(y.transpose(1, 2).reshape(b, n, c))
 
-    def _grouped(self, q: torch.Tensor, k: torch.Tensor, v: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
+    def _grouped(self, q: torch.Tensor, k: torch.Tensor, v: torch.Tensor, groups: ContextGroups) -> torch.Tensor:
         """Attention (B, K, C) of projected queries q (B, K, C) whose rows share a few contexts: the
         rows of each context attend as one sequence, so its keys are not copied for every row."""
         b, n, c = q.shape
+        if groups.size != b or len(groups.rows) != k.shape[0]:
+            raise ValueError(f"context groups of {groups.size} rows over {len(groups.rows)} contexts; "
+                             f"the queries have {b} rows and the keys {k.shape[0]} contexts")
         y = torch.empty_like(q)
-        covered = 0
-        for row in range(k.shape[0]):
-            sel = (index == row).nonzero().squeeze(1)
+        for row, sel in enumerate(groups.rows):
             if len(sel):
                 part = torch.nn.functional.scaled_dot_product_attention(
                     self._split(q.index_select(0, sel).reshape(1, len(sel) * n, c)), k[row:row + 1], v[row:row + 1])
                 y.index_copy_(0, sel, part.transpose(1, 2).reshape(len(sel), n, c))
-                covered += len(sel)
-        if covered != b:  # as the gather would, refuse an index naming no context row
-            raise IndexError(f"index names context rows outside 0..{k.shape[0] - 1}")
         return y
 
     def forward(self, x: torch.Tensor, context: torch.Tensor, index: torch.Tensor | None = None) -> torch.Tensor:
@@ -158,14 +187,16 @@ class GraspLayer(nn.Module):
         self.ffn = feed_forward(d, cfg.ff_mult)
 
     def forward(
-        self, x: torch.Tensor, cond: torch.Tensor, vec: torch.Tensor | None, cond_index: torch.Tensor | None
+        self, x: torch.Tensor, cond: torch.Tensor, vec: torch.Tensor | None,
+        cond_index: "torch.Tensor | ContextGroups | None"
     ) -> torch.Tensor:
-        """x: (B, K, C) grasp tokens; cond: (P, M, C); vec: (B, Dv) or None; cond_index: (B,) or None."""
+        """x: (B, K, C) grasp tokens; cond: (P, M, C); vec: (B, Dv) or None; cond_index: (B,), its
+        ``ContextGroups``, or None."""
         projected = None if self.vec_block is None else self.vec_block.project(vec)
         return self.step(x, self.cross_attn.project(cond), projected, cond_index)
 
     def step(self, x: torch.Tensor, cond_kv: tuple[torch.Tensor, torch.Tensor], projected: torch.Tensor | None,
-             cond_index: torch.Tensor | None) -> torch.Tensor:
+             cond_index: "torch.Tensor | ContextGroups | None") -> torch.Tensor:
         """``forward`` with the condition's keys/values and the vector already projected by this layer."""
         if self.vec_block is not None:
             x = self.vec_block.inject(x, projected)
@@ -191,6 +222,7 @@ class GraspTransformer(nn.Module):
         cond_index: torch.Tensor | None = None,
     ) -> torch.Tensor:
         """x: (B, K, C); cond: (P, M, C) shared by rows ``cond_index`` (B,) (None: P == B)."""
+        cond_index = context_rows(cond_index, cond.shape[0])  # found once for all layers
         for layer in self.layers:
             x = layer(x, cond, vec, cond_index)
         return self.norm(x)
@@ -204,8 +236,10 @@ class GraspTransformer(nn.Module):
         return [layer.vec_block.project(vec) for layer in self.layers]
 
     def run(self, x: torch.Tensor, cond_kv: list[tuple[torch.Tensor, torch.Tensor]],
-            projected: list[torch.Tensor] | None, cond_index: torch.Tensor | None = None) -> torch.Tensor:
-        """``forward`` from ``project(cond)`` and per-layer projected vectors (B or 1, C) (None: no vector)."""
+            projected: list[torch.Tensor] | None,
+            cond_index: "torch.Tensor | ContextGroups | None" = None) -> torch.Tensor:
+        """``forward`` from ``project(cond)`` and per-layer projected vectors (B or 1, C) (None: no vector);
+        cond_index as ``forward``'s, or its ``ContextGroups`` (``context_rows``) found once per run."""
         for i, layer in enumerate(self.layers):
             x = layer.step(x, cond_kv[i], None if projected is None else projected[i], cond_index)
         return self.norm(x)

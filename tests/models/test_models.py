@@ -59,6 +59,33 @@ def test_few_contexts_attended_one_at_a_time_equal_the_gathered_keys(monkeypatch
     monkeypatch.setattr(blocks, "GROUPED_CONTEXTS", 4)
     with pytest.raises(IndexError):
         att(x, ctx, torch.tensor([0, 1, 2, 3, 0, 1, 2]))  # row 3 does not exist
+    groups = blocks.context_rows(idx, 3)  # found once, as a sampling run does
+    assert isinstance(groups, blocks.ContextGroups) and [len(r) for r in groups.rows] == [2, 5, 0]
+    torch.testing.assert_close(att(x, ctx, groups), grouped, rtol=0, atol=0)
+    with pytest.raises(ValueError):
+        att(x[:5], ctx, groups)  # groups of another batch
+    assert blocks.context_rows(None, 3) is None and blocks.context_rows(idx, 1) is idx
+
+
+def test_prepared_denoiser_groups_its_conditions_once(monkeypatch):
+    from t2g_core.models import blocks
+    from t2g_core.models.diffusion.denoiser import Denoiser
+
+    torch.manual_seed(2)
+    net = Denoiser(blocks.TransformerConfig(dim=16, num_tokens=2, layers=2, heads=2)).eval()
+    cond, idx = torch.randn(2, 5, 16), torch.tensor([0, 0, 0, 1, 1, 1])  # prompt and part-free rows
+    g_t, steps = torch.randn(6, 66), torch.tensor([9, 5, 0])
+    prepared = net.prepare(cond, steps, idx)
+    assert isinstance(prepared.cond_index, blocks.ContextGroups)
+    calls = []
+    monkeypatch.setattr(blocks.ContextGroups, "of", classmethod(lambda cls, *a: calls.append(a)))
+    with torch.no_grad():
+        got = net.denoise(g_t, 1, prepared)
+    assert not calls  # no search for a context's rows inside the steps
+    monkeypatch.undo()
+    with torch.no_grad():
+        want = net(g_t, steps[1].expand(6), cond, idx)
+    torch.testing.assert_close(got, want, rtol=1e-5, atol=1e-6)
 
 
 def test_segnet_outputs_two_logits_per_point(tiny_model, random_text):

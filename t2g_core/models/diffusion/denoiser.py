@@ -14,18 +14,20 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
-from t2g_core.models.blocks import GraspHead, GraspTokens, GraspTransformer, TransformerConfig, sinusoidal_embedding
+from t2g_core.models.blocks import (ContextGroups, GraspHead, GraspTokens, GraspTransformer, TransformerConfig,
+                                    context_rows, sinusoidal_embedding)
 
 
 @dataclass
 class PreparedCondition:
     """What ``Denoiser.denoise`` reuses across steps: per layer the condition's keys and values
     (P, h, M, C/h), per layer the projected timestep embeddings (S, C) (row i for timestep i of
-    the prepared timesteps), and the condition row of each grasp (B,) or None."""
+    the prepared timesteps), and the condition row of each grasp (B,), those rows grouped per
+    condition where there are few conditions (``blocks.context_rows``), or None."""
 
     cond_kv: list[tuple[torch.Tensor, torch.Tensor]]
     time: list[torch.Tensor]
-    cond_index: torch.Tensor | None
+    cond_index: torch.Tensor | ContextGroups | None
 
 
 class Denoiser(nn.Module):
@@ -50,7 +52,8 @@ class Denoiser(nn.Module):
                 cond_index: torch.Tensor | None = None) -> PreparedCondition:
         """Precompute for denoising with condition cond (P, M, C) at any of ``timesteps`` (S,) long."""
         temb = self.time_mlp(sinusoidal_embedding(timesteps.to(cond.device), self.dim))  # (S, C)
-        return PreparedCondition(self.transformer.project(cond), self.transformer.project_vector(temb), cond_index)
+        return PreparedCondition(self.transformer.project(cond), self.transformer.project_vector(temb),
+                                 context_rows(cond_index, cond.shape[0]))
 
     def denoise(self, g_t: torch.Tensor, step: int, prepared: PreparedCondition) -> torch.Tensor:
         """``forward`` at the prepared timestep ``timesteps[step]``, shared by all B rows of g_t (B, D)."""
