@@ -38,15 +38,16 @@ def table(rows: dict[str, dict], names: tuple[str, ...]) -> str:
     return "\n".join(lines)
 
 
-def part_table(rows: dict[str, dict]) -> str | None:
-    """Markdown of part accuracy (%) per named part (columns "category/part") for the rows that have it."""
-    have = {n: r["part_acc_by_part"] for n, r in rows.items() if r.get("part_acc_by_part")}
+def part_table(rows: dict[str, dict], key: str = "part_acc_by_part", digits: int = 1) -> str | None:
+    """Markdown of a per-part figure (a row's ``key``: {"category/part": value}, e.g. part accuracy
+    in %) with a column per named part, for the rows that have it."""
+    have = {n: r[key] for n, r in rows.items() if r.get(key)}
     if not have:
         return None
     keys = sorted({k for by_part in have.values() for k in by_part})
     lines = ["| row | " + " | ".join(keys) + " |", "|---|" + "---:|" * len(keys)]
     for name, by_part in have.items():
-        lines.append(f"| {name} | " + " | ".join(_num(by_part.get(k), 1) for k in keys) + " |")
+        lines.append(f"| {name} | " + " | ".join(_num(by_part.get(k), digits) for k in keys) + " |")
     return "\n".join(lines)
 
 
@@ -63,9 +64,11 @@ def markdown(result_json: dict) -> str:
     for title, names in TABLES:
         if any(r == n or r.startswith(n + "@") for n in names for r in rows):
             out += [f"## {title}", "", table(rows, names), ""]
-    parts = part_table(rows)
-    if parts:
-        out += ["## Part accuracy per named part (%)", "", parts, ""]
+    for key, digits, title in (("part_acc_by_part", 1, "Part accuracy per named part (%)"),
+                               ("sd_cm_by_part", 2, "Simulation displacement per named part (cm, mean)")):
+        parts = part_table(rows, key, digits)
+        if parts:
+            out += [f"## {title}", "", parts, ""]
     notes = dict(meta.get("notes", {}))
     for name, info in meta.get("rows", {}).items():
         if info.get("same_as"):

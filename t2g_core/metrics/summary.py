@@ -12,6 +12,7 @@ ROW_KEYS = (
     "siv_cm3",
     "sd_cm_mean",
     "sd_cm_std",
+    "sd_cm_by_part",
     "entropy",
     "cluster_size_cm",
     "entropy_per_object",
@@ -71,7 +72,8 @@ def summarise(
     object_ids (G,): the object of each grasp, for the per-object diversity (each object's
     grasps clustered alone, ``metrics.diversity.per_group_diversity``; the pooled figures
     mostly separate objects). part_keys (G,) str, e.g. "mug/handle": the named part of each
-    grasp, for ``part_acc_by_part`` (percent per key, sorted). requested: grasps asked for;
+    grasp, for ``part_acc_by_part`` (percent per key, sorted) and ``sd_cm_by_part`` (mean SD in
+    cm per key, sorted: where the grasps do not hold). requested: grasps asked for;
     ``answered`` is the percent of them that came back (failed requests make none).
     A metric whose input is None is None.
     """
@@ -102,17 +104,22 @@ def summarise(
     obj_entropy, obj_size = (None, None)
     if joints is not None and object_ids is not None:
         obj_entropy, obj_size = per_group_diversity(arrays["joints"], arrays["object_ids"])
-    by_part = None
-    if pred_parts is not None and part_keys is not None:
+    by_part = sd_by_part = None
+    if part_keys is not None:
         keys = arrays["part_keys"]
-        by_part = {str(k): part_accuracy(arrays["pred_parts"][keys == k], arrays["target_parts"][keys == k])
-                   for k in sorted(set(keys.tolist()))}
+        names = sorted(set(keys.tolist()))
+        if pred_parts is not None:
+            by_part = {str(k): part_accuracy(arrays["pred_parts"][keys == k], arrays["target_parts"][keys == k])
+                       for k in names}
+        if sd is not None:
+            sd_by_part = {str(k): float(sd[keys == k].mean()) for k in names}
     n = next(iter(lengths.values()), 0)
     return {
         "pd_cm": mean(arrays["pd_cm"]),
         "siv_cm3": mean(arrays["siv_cm3"]),
         "sd_cm_mean": mean(sd),
         "sd_cm_std": None if sd is None else float(sd.std()),
+        "sd_cm_by_part": sd_by_part,
         "entropy": entropy,
         "cluster_size_cm": cluster_size,
         "entropy_per_object": obj_entropy,

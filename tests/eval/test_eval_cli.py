@@ -56,6 +56,7 @@ def test_quick_preset_writes_json_markdown_and_pictures(eval_data, checkpoints, 
             assert 0.0 <= rows[name]["part_acc"] <= 100.0 and rows[name]["pd_cm"] >= 0.0
     text = (out / "eval.md").read_text()
     assert "| row | PD (cm)" in text and "Table 2" in text and "Part accuracy per named part" in text
+    assert "Simulation displacement per named part" in text
     for name in ROWS:
         assert f"| {name} |" in text
     assert text in capsys.readouterr().out

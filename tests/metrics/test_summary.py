@@ -32,6 +32,7 @@ def test_missing_metrics_are_none():
     row = summarise(sd_cm=[1.0, 3.0])
     assert row["sd_cm_mean"] == 2.0 and row["sd_cm_std"] == 1.0 and row["n_grasps"] == 2
     assert all(row[k] is None for k in ROW_KEYS if k not in ("sd_cm_mean", "sd_cm_std", "n_grasps"))
+    assert row["sd_cm_by_part"] is None  # no part keys
 
 
 def test_inconsistent_inputs_are_refused():
@@ -53,8 +54,10 @@ def test_per_object_diversity_part_accuracy_per_part_and_answered_share():
         pred_parts=np.r_[np.zeros(10), np.ones(5), np.zeros(5)],
         target_parts=np.r_[np.zeros(10), np.ones(10)],
         part_keys=np.array(["mug/body"] * 10 + ["mug/handle"] * 10),
+        sd_cm=np.r_[np.full(10, 0.5), np.full(10, 4.0)],
         requested=25,
     )
+    assert row["sd_cm_by_part"] == {"mug/body": 0.5, "mug/handle": 4.0}
     # a: two clusters of five (ln 2); b: one distinct grasp (entropy 0): mean ln 2 / 2.
     assert row["entropy_per_object"] == pytest.approx(np.log(2) / 2, abs=1e-6)
     assert row["cluster_size_per_object_cm"] == pytest.approx(0.0, abs=1e-9)
