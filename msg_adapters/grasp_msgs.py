@@ -10,9 +10,12 @@ The ``grasps/result`` JSON is the one of INTERFACES.md::
      "ok", "error", "timings": {stage: s},
      "grasps": [{"rank", "pose": [48], "betas": [10], "transl": [3], "fingers": [5],
                  "wrist_pose": {"position": [3], "orientation_xyzw": [4]}, "scores": {...},
-                 "gripper": {"valid", "status", "width", "pose": {"position": [3], "orientation_xyzw": [4]}}}]}
+                 "gripper": {"valid", "status", "width", "part_confidence",
+                             "pose": {"position": [3], "orientation_xyzw": [4]}}}],
+     "gripper": {"max_width", "finger_depth", "palm_offset", "min_part_confidence", ...}}
 
-``gripper`` is there when the pipeline made gripper grasps (``GraspSet.gripper``); its PoseArray
+The per-grasp and the top-level ``gripper`` are there when the pipeline made gripper grasps
+(``GraspSet.gripper``; the top-level one is the gripper they were made for); its PoseArray
 and markers are in :mod:`msg_adapters.gripper_msgs`.
 """
 from __future__ import annotations

@@ -66,3 +66,20 @@ def test_no_tracked_file_points_outside_the_repository():
                          cwd=ROOT, capture_output=True, text=True)
     assert out.returncode in (0, 1), out.stderr
     assert not out.stdout, "tracked files name paths outside the repository:\n" + out.stdout
+
+
+def test_eval_row_keys_are_the_documented_ones():
+    from t2g_core.metrics import ROW_KEYS
+
+    match = re.search(r'"rows": \{ROW: \{(.*?)\}\}', DOC, flags=re.S)
+    assert match, "INTERFACES.md lost the outline of the t2g eval JSON"
+    assert re.findall(r'"(\w+)"', match.group(1)) == list(ROW_KEYS)
+
+
+def test_the_metrics_doc_lists_every_density():
+    from t2g_core.metrics.mass import DEFAULT_DENSITY_KG_M3, DENSITY_KG_M3
+
+    doc = (ROOT / "docs" / "METRICS.md").read_text(encoding="utf-8")
+    rows = dict(re.findall(r"^\| (\w[\w ]*?) \| (\d+) \|", doc, flags=re.M))
+    want = {k: str(int(v[0])) for k, v in DENSITY_KG_M3.items()} | {"any other": str(int(DEFAULT_DENSITY_KG_M3))}
+    assert rows == want
