@@ -8,11 +8,12 @@ from typing import TextIO
 
 from t2g_core.eval.objects import ENV_DATA, resolve_data_dir
 from t2g_core.eval.presets import EvalPreset
+from t2g_core.eval.presets import get_preset as get_eval_preset
 
 
-def preset_data_dir(preset: EvalPreset, data_dir: str | os.PathLike | None = None, *, workers: int = 2,
+def preset_data_dir(preset: EvalPreset | str, data_dir: str | os.PathLike | None = None, *, workers: int = 2,
                     progress: bool = True, log: TextIO | None = None) -> Path:
-    """The folder of the dataset ``preset`` evaluates.
+    """The folder of the dataset ``preset`` (an ``EvalPreset`` or its name) evaluates.
 
     ``data_dir``, else ``$T2G_DATA``, must hold a built dataset (InputError
     otherwise). Without either, the preset's ``data_dir`` is used; when it
@@ -22,6 +23,7 @@ def preset_data_dir(preset: EvalPreset, data_dir: str | os.PathLike | None = Non
     ``progress`` is False) and a line on ``log`` (default stderr) says where.
     """
     log = log or sys.stderr
+    preset = get_eval_preset(preset) if isinstance(preset, str) else preset
     named = data_dir or os.environ.get(ENV_DATA)
     if named:
         return resolve_data_dir(named)

@@ -51,3 +51,11 @@ def test_a_preset_without_a_build_asks_for_one(monkeypatch, tmp_path):
     monkeypatch.delenv("T2G_DATA", raising=False)
     with pytest.raises(InputError, match="t2g data build"):
         preset_data_dir(EvalPreset("t", data_dir=str(tmp_path / "none")), progress=False)
+
+
+def test_a_preset_may_be_named(monkeypatch, tmp_path):
+    monkeypatch.setenv("T2G_DATA", str(tmp_path / "env"))
+    with pytest.raises(InputError, match="no built dataset"):
+        preset_data_dir("quick", progress=False)
+    with pytest.raises(InputError, match="unknown eval preset"):
+        preset_data_dir("slow", progress=False)
