@@ -1,1 +1,1 @@
-"""Object geometry: part meshes, file I/O, surface sampling, normalisation, SDF grids, inside tests, input checks."""
+"""Object geometry: part meshes, file I/O, surface sampling, views, SDF grids, inside tests, input checks."""

@@ -91,13 +91,6 @@ def contact_pairs(vertices: np.ndarray, points: np.ndarray) -> tuple[np.ndarray,
     return touched // len(points), touched % len(points)
 
 
-def contact_counts(vertices: np.ndarray, points: np.ndarray, point_labels: np.ndarray, num_parts: int) -> np.ndarray:
-    """(G, num_parts) int: per grasp (vertices (G, V, 3) m), the cloud points (N, 3) m within
-    ``CONTACT_M`` of any of its vertices, counted by their label (point_labels (N,) in 0..num_parts-1)."""
-    grasp_of, point_of = contact_pairs(vertices, points)
-    return _count(grasp_of, point_labels[point_of], vertices.shape[0], num_parts)
-
-
 def _count(grasp_of: np.ndarray, label_of: np.ndarray, g_count: int, num_parts: int) -> np.ndarray:
     """(G, num_parts) int: contact pairs counted per grasp and label."""
     counts = np.zeros((g_count, num_parts), dtype=np.int64)

@@ -3,22 +3,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from t2g_core.pipeline.scoring import CONTACT_M, contact_counts, rank_key
+from t2g_core.pipeline.scoring import CONTACT_M, contact_pairs, rank_key
 
 
-def test_contact_counts_match_brute_force_distances():
+def test_contact_pairs_match_brute_force_distances():
     rng = np.random.default_rng(4)
     points = rng.uniform(-0.03, 0.03, (300, 3))
-    labels = rng.integers(0, 3, len(points))
     vertices = rng.uniform(-0.03, 0.03, (1, 1, 3)) + rng.normal(0.0, 0.01, (7, 50, 3))
     vertices[6] += 1.0  # a hand far from the cloud touches nothing
-    counts = contact_counts(vertices, points, labels, 4)
+    grasp_of, point_of = contact_pairs(vertices, points)
     dist = np.linalg.norm(vertices[:, :, None] - points[None, None], axis=-1).min(1)  # (G, N)
-    touched = dist <= CONTACT_M
-    want = np.stack([np.bincount(labels[t], minlength=4) for t in touched])
-    np.testing.assert_array_equal(counts, want)
-    assert counts[:6].sum() > 0 and counts[6].sum() == 0 and counts[:, 3].sum() == 0
-    assert not contact_counts(vertices + 1.0, points, labels, 4).any()  # no hand near: no pair at all
+    want_g, want_p = np.nonzero(dist <= CONTACT_M)
+    np.testing.assert_array_equal(grasp_of, want_g)
+    np.testing.assert_array_equal(point_of, want_p)
+    assert len(grasp_of) and 6 not in grasp_of
+    assert not len(contact_pairs(vertices + 1.0, points)[0])  # no hand near: no pair at all
 
 
 def test_rank_key_prefers_the_part_then_less_penetration():
