@@ -9,8 +9,8 @@ not frame-locked), then optionally the object cloud as a POINTS marker
 
 Why bytes: a hand of the open model has ~6k triangles, so 20 grasps make
 ~360k marker points. Building that many ``geometry_msgs/Point`` objects and
-having rclpy serialise them costs seconds of CPU per request; writing the
-same CDR with numpy costs milliseconds. Publishers take the bytes as they
+having rclpy serialise them costs far more CPU per request than writing the
+same CDR with numpy. Publishers take the bytes as they
 are (``publisher.publish(raw)``); :func:`grasp_markers` deserialises them
 into a message for callers who want one. The writer covers exactly the
 fields of Jazzy's Marker (:data:`MARKER_FIELDS`, checked by the tests).

@@ -162,13 +162,13 @@ def _client(args, out: Path, server: subprocess.Popen) -> int:
         end = time.monotonic() + 2.0
         while time.monotonic() < end and len(got) < len(OUTPUTS):
             rclpy.spin_once(node, timeout_sec=0.05)
-        return _report(args, out, cloud, got, t_result[0] - t_prompt[0])
+        return _report(out, cloud, got, t_result[0] - t_prompt[0])
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
 
 
-def _report(args, out: Path, cloud, got, latency_s: float) -> int:
+def _report(out: Path, cloud, got, latency_s: float) -> int:
     result = json.loads(got["grasps/result"].data)
     (out / "result.json").write_text(json.dumps(result, indent=2))
     if not result["ok"]:

@@ -2,9 +2,9 @@
 
 Nodes spin in one SingleThreadedExecutor: every callback is quick (the
 heavy work runs in worker threads and the inference process), and rclpy's
-MultiThreadedExecutor left the 20 Hz timer of the grasp node up to 2.6 s
-late under 30 Hz clouds while using half a core to hand callbacks to its
-pool (scripts/bench_ros_load.py; 7-13 ms worst with this one). SIGINT and SIGTERM end the spin
+MultiThreadedExecutor made the grasp node's timer late under fast clouds
+while spending CPU on handing callbacks to its pool (NOTES.md has the
+figures of ``scripts/bench_ros_load.py``). SIGINT and SIGTERM end the spin
 (rclpy's signal handlers shut the context down; a signal that lands while the
 executor builds its wait set surfaces as an RCLError on the dead context and
 counts as the same clean stop); every node is then

@@ -160,8 +160,7 @@ def draw_sensor_view(
 
     The view's points are ``points[v.idx] @ v.rot.T + v.offsets``. rest_poses:
     ``views.stable_rest_rotations(points)`` when already known (computed when
-    needed otherwise). With every artefact off this draws exactly what it drew
-    before they existed, for the same rng.
+    needed otherwise). With every artefact off the rng draws only the base view.
     """
     base = np.eye(3)  # object -> scene frame (the table's when resting)
     offsets = None

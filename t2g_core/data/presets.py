@@ -1,7 +1,7 @@
 """Build presets of ``t2g data build``: which objects, how many grasps, how hard to try.
 
-``tiny`` builds in about two minutes here and is what the tests use;
-``default`` is the training set (<= 90 minutes on 2 CPU cores).
+``tiny`` is the smallest build and what the tests use; ``default`` is the
+training set (NOTES.md gives their build times).
 """
 from __future__ import annotations
 
@@ -50,8 +50,8 @@ PRESETS: dict[str, BuildPreset] = {
         "objects", tuple(c.key for c in seen_categories()), tuple(c.key for c in unseen_categories()),
         {"train": 100, "val": 5, "test": 10, "unseen": 10}, grasps_per_part=0,
     ),
-    # The build the shipped grasp checkpoints were trained on (MODEL_CARD.md), with today's
-    # generators and filters: same sizes and budgets, not the same grasps.
+    # The sizes and budgets of the build the first shipped grasp checkpoints were trained on
+    # (MODEL_CARD.md), made with the current generators and filters.
     "small": BuildPreset(
         "small", tuple(c.key for c in seen_categories()), tuple(c.key for c in unseen_categories()),
         {"train": 4, "val": 1, "test": 2, "unseen": 2},

@@ -61,8 +61,8 @@ class EvalPreset:
 
 PRESETS: dict[str, EvalPreset] = {
     # Every row on two test objects and one unseen object, 6 grasps each, default pipeline
-    # settings: 2-4 minutes on 2 CPU cores (SD simulation and optimisation dominate). Runs on a
-    # fresh clone: the tiny build (four categories, ~2 minutes) is made on first use.
+    # settings (SD simulation and optimisation dominate its time). Runs on a fresh clone: the
+    # tiny build (four categories) is made on first use.
     "quick": EvalPreset("quick", max_objects=2, max_unseen_objects=1, grasps_per_object=6, picture_objects=2,
                         data_dir="data_cache/tiny", data_build="tiny"),
     # The whole table: every test and unseen object, 20 grasps each (the paper's protocol).

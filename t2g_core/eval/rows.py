@@ -4,9 +4,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from t2g_core.errors import InputError
+from t2g_core.optim.contact_opt import OPT_MODES
 
 GENERATORS = ("diffusion", "diffusion_add", "vae")
-OPT_MODES = ("none", "global", "finger", "finger_part")
 PROMPT_STYLES = ("template", "heldout", "free")
 VIEWS = ("canonical", "rotated", "partial")
 
@@ -18,7 +18,7 @@ class RowSpec:
     source: "gt" (the dataset's own grasps) or "model" (``Text2Grasp.synthesize``).
     split: the dataset split whose objects are evaluated ("test" or "unseen").
     generator: the pipeline's generator (``GENERATORS``); opt_mode: its
-    contact optimisation (``OPT_MODES``); prompts: "template", the bank's "heldout"
+    contact optimisation (``t2g_core.optim.contact_opt.OPT_MODES``); prompts: "template", the bank's "heldout"
     paraphrases (``t2g_core.text.paraphrase``) or the hand-written "free" phrasings
     (``t2g_core.eval.free_prompts``: words neither the parser nor the bank was made from);
     view: the input cloud, "canonical"
@@ -37,6 +37,13 @@ class RowSpec:
     prompts: str = "template"
     view: str = "canonical"
     canonical_prompts: bool = True
+
+    def __post_init__(self) -> None:
+        for name, value, allowed in (("source", self.source, ("gt", "model")), ("split", self.split, ("test", "unseen")),
+                                     ("generator", self.generator, GENERATORS), ("opt_mode", self.opt_mode, OPT_MODES),
+                                     ("prompts", self.prompts, PROMPT_STYLES), ("view", self.view, VIEWS)):
+            if value not in allowed:
+                raise ValueError(f"RowSpec.{name} must be one of {allowed}, got {value!r}")
 
 
 ROW_SPECS: dict[str, RowSpec] = {

@@ -1,7 +1,6 @@
 """Exact inside tests and signed distances to a closed mesh (for metrics; metres, negative inside).
 
-Inside tests are ray-parity tests through Embree (trimesh + embreex, ~2 ms for
-2,048 points); they assume a watertight mesh (``validate.check_mesh``). Pass a
+Inside tests are ray-parity tests through Embree (trimesh + embreex); they assume a watertight mesh (``validate.check_mesh``). Pass a
 ``trimesh.Trimesh`` instead of a ``PartMesh`` to reuse its ray accelerator across calls.
 """
 from __future__ import annotations

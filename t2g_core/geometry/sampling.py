@@ -52,7 +52,7 @@ def subsample_points(points: np.ndarray, n: int, seed: int | None = None, method
 
     Always returns ``n`` indices: when N < n every point appears once and the
     rest are random repeats. ``fps`` on large clouds runs on a random pool of
-    ``FPS_POOL * n`` points first (about 0.2 s for n = 2,048 here).
+    ``FPS_POOL * n`` points first (farthest-point sampling is quadratic).
     """
     pts = np.asarray(points)
     if pts.ndim != 2 or pts.shape[1] != 3:

@@ -5,9 +5,8 @@ inside tests; the distance near the surface (``BAND_CELLS`` cells) from exact
 point-triangle distances to the faces of the nearest dense surface samples,
 and farther out from the closest surface point of a neighbouring grid point
 (a distance transform, then jump flooding).
-Measured accuracy of the grid values against exact distances (64^3, the
-procedural objects and an icosphere): within 0.15 mm near the surface, 0.5 mm
-farther out; signs all correct. Queries interpolate trilinearly, which rounds
+The grid values are near the exact distances (``scripts/bench_sdf.py``
+measures how near). Queries interpolate trilinearly, which rounds
 features smaller than a cell (``spacing`` = longest side / (resolution - 1),
 about 2-4 mm at 64^3): a blade thinner than a cell may read as outside, so
 raise ``resolution`` for thin parts. Points outside the grid get the value at
@@ -124,7 +123,6 @@ class SDFGrid(torch.nn.Module):
         """Grid over the mesh bounds grown by ``padding`` m, ``resolution`` points along the longest axis.
 
         The mesh must be closed (watertight) for the sign to mean anything.
-        About 0.5 s for 64^3 and a 10k-face mesh on this 2-core CPU.
         """
         if resolution < 4 or resolution > 512:
             raise InputError(f"SDF resolution must be within 4..512, got {resolution}")

@@ -8,7 +8,7 @@ contact towards the other fingers' contacts), z the approach direction
 """
 from t2g_core.gripper.collision import collision_free, gripper_boxes
 from t2g_core.gripper.config import GripperConfig
-from t2g_core.gripper.convert import HandContacts, candidate_frames, gripper_from_contacts, gripper_grasps, hand_contacts, jaw_span
+from t2g_core.gripper.convert import HandContacts, gripper_from_contacts, gripper_grasps, hand_contacts, jaw_span
 from t2g_core.gripper.grasps import STATUSES, GripperGrasps
 from t2g_core.gripper.shape import gripper_mesh, gripper_parts
 
@@ -24,4 +24,5 @@ __all__ = [
     "gripper_mesh",
     "gripper_parts",
     "hand_contacts",
+    "jaw_span",
 ]

@@ -5,12 +5,9 @@ import numpy as np
 
 from t2g_core.gripper.config import GripperConfig
 
-PART_NAMES = ("finger_minus_x", "finger_plus_x", "palm")
-
-
 def gripper_parts(width: float, config: GripperConfig = GripperConfig()) -> list[tuple[np.ndarray, np.ndarray]]:
     """(centre (3,), size (3,)) in the grasp frame of the -x finger, the +x finger (pads ``width``
-    apart) and the palm, in ``PART_NAMES`` order (the gripper closed at the grasp, not the swept
+    apart) and the palm, in that order (the gripper closed at the grasp, not the swept
     volume of the collision check)."""
     t, depth = config.finger_thickness, config.finger_depth
     finger_z = config.tip_z - 0.5 * depth

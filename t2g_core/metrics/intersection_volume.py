@@ -24,8 +24,7 @@ def solid_intersection_volume_cm3(
     hand_verts: (G, V, 3) or (V, 3) m in the object's frame; hand_faces:
     (F, 3) of a CLOSED hand surface; obj_mesh: watertight object (m).
     The object is voxelised at ``pitch_m`` (default 5 mm as in the older
-    references; 1 mm is finer, ~100x more voxels, ~1 s per 10 cm object
-    once per cache) and filled, keeping voxels whose centre is inside the
+    references; 1 mm is finer, with 125x the voxels, computed once per cache) and filled, keeping voxels whose centre is inside the
     object; SIV = (those centres inside the hand mesh) x pitch^3. It samples
     the true intersection volume, with a sampling error that shrinks with
     the pitch: compare values at one pitch only.

@@ -5,8 +5,8 @@ rotation invariant (PointNet++) then has to learn every object in all of
 SO(3); in the cloud's principal-axis frame it sees a few canonical poses
 instead. TextSegNet's per-point labels need nothing turned back; the grasp
 models turn their grasps back into the input frame (``rotate_grasps``).
-Models record whether they use it (``canonical_frame`` in their config):
-models trained before it existed load without it.
+Models record whether they use it (``canonical_frame`` in their config; a
+config without the field does not).
 """
 from __future__ import annotations
 

@@ -33,8 +33,8 @@ MODEL_KINDS: dict[str, tuple[type, type]] = {
 
 
 def default_config(kind: str):
-    """The default config dataclass of model ``kind`` (new models work in the canonical frame;
-    the dataclass default stays off so that checkpoints saved before it existed load as they were)."""
+    """The default config dataclass of model ``kind``: it works in the canonical frame (the dataclass
+    field defaults to off, which is what a saved config without the field means)."""
     if kind not in MODEL_KINDS:
         raise InputError(f"unknown model kind {kind!r}; choose one of {', '.join(MODEL_KINDS)}")
     return dataclasses.replace(MODEL_KINDS[kind][0](), canonical_frame=True)

@@ -9,9 +9,8 @@ The head's last layer is generated from the prompt: an MLP maps every
 point to an embedding e_i, the mean text token to a query q, and the logit
 of "named part" is <e_i, q> / sqrt(W) + b (elsewhere: 0), a dot-product head
 as in language-driven segmentation (LSeg). Whether a point is the named part
-is an XOR of geometry and prompt; with additive conditioning only, training
-sat on the 50 % plateau for 100-200+ steps on our two-part toy data (one
-seed in three never left it); this multiplicative head leaves it in 20-45.
+is an XOR of geometry and prompt, which additive conditioning learns slowly
+(training sits on the 50 % plateau); a multiplicative head leaves it soon.
 
 With ``canonical_frame`` the network sees each cloud in its principal-axis
 frame (``t2g_core.models.canonical``); labels are per point, so nothing needs
@@ -38,7 +37,7 @@ from t2g_core.models.text_encoder import TextBatch
 class TextSegNetConfig:
     condition: ConditionConfig = field(default_factory=ConditionConfig)
     head_width: int = 64
-    canonical_frame: bool = False  # new models: True (checkpoint.default_config)
+    canonical_frame: bool = False  # a config without the field means False; checkpoint.default_config sets True
     axis_flips: bool = False  # in training: random signs of the canonical axes
 
 

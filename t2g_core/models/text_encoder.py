@@ -74,8 +74,8 @@ class TextEncoder:
     def encode_each(self, prompts: list[str]) -> TextBatch:
         """``encode``, with every prompt not yet cached encoded on its own call. Callers that share the
         cache with another thread (the pipeline's segmenter thread encodes the same words) then fill
-        it the same way whichever thread comes first: with one batched call, processes differed in
-        the last float bits from run to run (NOTES.md, risks)."""
+        it the same way whichever thread comes first, so results are the same in every process
+        (NOTES.md, risks: bit-exact results across processes)."""
         if len(prompts) > 1:
             for p in prompts:
                 self.encode([p])

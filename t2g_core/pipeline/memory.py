@@ -3,7 +3,7 @@
 glibc keeps freed blocks in per-thread arenas, so a server that builds and
 drops large arrays for every request grows its resident memory for a while
 after start without leaking. ``malloc_trim`` returns those free pages; it
-costs about a millisecond and is a no-op where glibc is absent.
+is cheap, and a no-op where glibc is absent.
 """
 from __future__ import annotations
 

@@ -51,7 +51,6 @@ FAST = SettingsPreset("fast", diffusion_steps=10, eta=0.0, opt_iterations=60, op
 PAPER = SettingsPreset("paper", diffusion_steps=None, eta=1.0, opt_iterations=200, opt_tolerance=0.0,
                        opt_window=10, opt_lr_scale=1.0, opt_closure=0.0, candidates_per_grasp=2)
 PRESETS: dict[str, SettingsPreset] = {p.name: p for p in (FAST, PAPER)}
-DEFAULT_PRESET = FAST.name
 
 
 def get_preset(name: str | SettingsPreset) -> SettingsPreset:

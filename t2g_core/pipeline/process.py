@@ -1,8 +1,8 @@
 """The pipeline in a child process, for hosts whose own threads must stay responsive.
 
 Inference holds Python's GIL for long stretches (many small torch ops), so in
-the same process it makes every other thread late: a ROS executor sharing a
-process with ``Text2Grasp`` saw callbacks delayed by up to 1.7 s. Here the
+the same process it makes every other thread late, a ROS executor's callbacks
+among them. Here the
 models live in a child process started with ``spawn`` (never ``fork`` a
 process that runs DDS threads) at a lower CPU priority, so the host's threads
 keep both the GIL and the CPU when they need them.

@@ -27,8 +27,8 @@ import yaml
 
 from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
 
-#: Chosen on the development phrasings (tests/assets/parser_dev_prompts.yaml), never on the frozen ones:
-#: with them no phrasing of a part the object lacks got an answer, and none that the words left open a wrong one.
+#: Chosen on the development phrasings (tests/assets/parser_dev_prompts.yaml), never on the frozen ones,
+#: so that a part the object lacks gets no answer and a phrasing the words leave open no wrong one.
 MIN_LIFT = 0.07
 MIN_MARGIN = 0.02
 

@@ -157,6 +157,8 @@ class SegNetObjective(nn.Module):
         self.dice_weight = dice_weight
 
     def forward(self, b: PartBatch, generator: torch.Generator | None = None) -> tuple[torch.Tensor, dict]:
+        """(loss, {"loss": float}) of a batch; ``generator`` is unused here (the trainer hands every
+        objective one; the grasp objectives draw noise from it)."""
         logits = self.model(b.points, b.text, normals=_normals(self.model, b.normals))
         nll = nn.functional.nll_loss(logits.log_softmax(-1).flatten(0, 1), b.masks.flatten().long())
         if self.dice_weight == 0:

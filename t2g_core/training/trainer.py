@@ -35,7 +35,7 @@ from torch.utils.data import DataLoader, DistributedSampler, RandomSampler, Sequ
 from tqdm.auto import tqdm
 
 from t2g_core.data.dataset import (
-    GraspDataset, PartSegDataset, SplitData, ViewOptions, collate_grasps, collate_parts, read_manifest,
+    GraspDataset, PartSegDataset, SplitData, collate_grasps, collate_parts, read_manifest,
 )
 from t2g_core.errors import InputError
 from t2g_core.hand import load_hand

@@ -15,7 +15,7 @@ from t2g_core.viz.scene import MeshItem, SceneItems
 
 CREASE_ANGLE = np.radians(35.0)  # edges sharper than this stay sharp under smooth shading
 # Mesa's EGL context has no MSAA: render larger and downsample, up to 2x per side
-# within a pixel budget (software rasterising costs about 0.5 s per million pixels here).
+# within a pixel budget (software rasterising costs time per pixel).
 SUPERSAMPLE_MAX = 2.0
 SUPERSAMPLE_PIXELS = 400_000
 

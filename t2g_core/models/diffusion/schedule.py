@@ -28,8 +28,7 @@ class ScheduleConfig:
     rescales for fewer steps), so that g_T is pure noise (abar_T ~ 5e-5).
     With 0.02 over 100 steps abar_T = 0.36: training never shows the network
     a noise-only input, it learns to read the grasp's mode from g_t and
-    ignores the prompt, and sampling from N(0, I) picks the mode by chance
-    (two-part toy data: part accuracy 51 % with 0.02, 100 % with 0.2).
+    ignores the prompt, and sampling from N(0, I) picks the mode by chance.
     """
 
     timesteps: int = 100
