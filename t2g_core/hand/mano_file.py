@@ -19,12 +19,8 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
+from t2g_core.domain.safe_pickle import RestrictedUnpickler
 from t2g_core.errors import InputError
-
-try:  # numpy >= 2
-    from numpy._core import multiarray as _multiarray
-except ImportError:  # numpy 1.x
-    from numpy.core import multiarray as _multiarray  # type: ignore[no-redef]
 
 
 class Inert:
@@ -55,18 +51,6 @@ class _CsrStandIn(SparseStandIn):
     matrix = sp.csr_matrix
 
 
-def _latin1_encode(text: str, encoding: str = "latin1") -> bytes:
-    # How Python 3 pickles bytes at protocol 2; other codecs are not needed.
-    if encoding.replace("-", "").lower() not in ("latin1", "iso88591"):
-        raise pickle.UnpicklingError(f"model file uses codec {encoding!r}, which is not allowed")
-    return text.encode("latin1")
-
-
-def _frombuffer(buf: Any, dtype: Any, shape: Any, order: str) -> np.ndarray:
-    # numpy's protocol-5 array rebuild, as a plain copy.
-    return np.frombuffer(buf, dtype=dtype).reshape(shape, order=order).copy()
-
-
 def _reconstructor(cls: type, base: type, state: Any) -> Any:
     # copyreg's protocol 0/1 object rebuild, limited to the allowed classes.
     if not (isinstance(cls, type) and issubclass(cls, Inert)) or base is not object:
@@ -74,42 +58,28 @@ def _reconstructor(cls: type, base: type, state: Any) -> Any:
     return object.__new__(cls)
 
 
-_NUMPY_GLOBALS = {
-    "_reconstruct": _multiarray._reconstruct,
-    "scalar": _multiarray.scalar,
-    "ndarray": np.ndarray,
-    "dtype": np.dtype,
-    "_frombuffer": _frombuffer,
-}
-_NUMPY_MODULES = {
-    "numpy", "numpy.core.multiarray", "numpy._core.multiarray", "numpy.core.numeric",
-    "numpy._core.numeric",
-}
 _SPARSE = {"csc_matrix": _CscStandIn, "csr_matrix": _CsrStandIn}
-_BUILTINS = {"object": object, "set": set, "frozenset": frozenset, "list": list,
-             "tuple": tuple, "dict": dict}
+_BUILTINS = {"object": object, "list": list, "tuple": tuple, "dict": dict}
 _CHUMPY_MODULES = ("chumpy.ch", "chumpy.ch_ops", "chumpy.reordering", "chumpy.linalg",
                    "chumpy.utils")
 
 
-class ModelUnpickler(pickle.Unpickler):
-    """Unpickler that resolves only numpy, scipy-sparse and chumpy names (see module doc)."""
+class ModelUnpickler(RestrictedUnpickler):
+    """The restricted unpickler (numpy arrays and plain containers) plus the names a MANO file
+    adds: scipy sparse matrices and chumpy objects as stand-ins, and copyreg's object rebuild
+    limited to them (see module doc)."""
 
     def find_class(self, module: str, name: str) -> Any:
         module = {"__builtin__": "builtins", "copy_reg": "copyreg"}.get(module, module)
-        if module in _NUMPY_MODULES and name in _NUMPY_GLOBALS:
-            return _NUMPY_GLOBALS[name]
         if module == "builtins" and name in _BUILTINS:
             return _BUILTINS[name]
         if module == "copyreg" and name == "_reconstructor":
             return _reconstructor
-        if module in ("_codecs", "codecs") and name == "encode":
-            return _latin1_encode
         if module.startswith("scipy.sparse") and name in _SPARSE:
             return _SPARSE[name]
         if module.startswith(_CHUMPY_MODULES) and name[:1].isupper():
             return ChumpyStandIn
-        raise pickle.UnpicklingError(f"model file refers to {module}.{name}, which is not allowed")
+        return super().find_class(module, name)
 
 
 def _to_plain(obj: Any) -> Any:

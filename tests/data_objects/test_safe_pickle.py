@@ -58,3 +58,11 @@ def test_missing_and_truncated_files(tmp_path):
     path.write_bytes(pickle.dumps(DATA)[:40])
     with pytest.raises(InputError):
         load_pickle(path)
+
+
+def test_bytes_in_another_codec_are_refused():
+    # A protocol-2 bytes rebuild naming base64 instead of latin-1.
+    data = b"\x80\x02c_codecs\nencode\nq\x00X\x01\x00\x00\x00aX\x06\x00\x00\x00base64\x86R."
+    with pytest.raises(InputError, match="codec"):
+        load_pickle(data)
+    assert load_pickle(pickle.dumps({"b": b"\x00\xff"}, protocol=2)) == {"b": b"\x00\xff"}

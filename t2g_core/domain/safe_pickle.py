@@ -1,14 +1,16 @@
 """Read pickled data without running code from the file.
 
 A pickle can name any importable callable and have it called while loading;
-this unpickler resolves only the names needed to rebuild numpy arrays and
-scalars (plus ``OrderedDict``), so a file can yield nested dicts, lists,
-tuples, sets, strings, numbers and numpy arrays, and nothing else. Anything
-else in the stream is refused with an InputError before it runs.
+``RestrictedUnpickler`` resolves only the names needed to rebuild numpy
+arrays, dtypes and scalars, a few builtin containers, ``OrderedDict`` and
+latin-1 bytes (how protocol-2 pickles store bytes), so a file can yield
+nested dicts, lists, tuples, sets, strings, numbers and numpy arrays, and
+nothing else. Anything else in the stream is refused before it runs.
+Readers of richer formats (the MANO model file, ``t2g_core.hand.mano_file``)
+subclass it and resolve their own few names first.
 """
 from __future__ import annotations
 
-import codecs
 import collections
 import functools
 import importlib
@@ -28,17 +30,32 @@ def _numpy_core(module: str):
         return importlib.import_module(f"numpy.core.{module}")
 
 
+def _latin1_encode(text: str, encoding: str = "latin1") -> bytes:
+    # How Python 3 pickles bytes at protocol 2; no other codec is needed, so none is allowed.
+    if encoding.replace("-", "").lower() not in ("latin1", "iso88591"):
+        raise RefusedGlobal(f"the pickle encodes bytes with codec {encoding!r}, which is not allowed")
+    return text.encode("latin1")
+
+
+def _frombuffer(buf: Any, dtype: Any, shape: Any, order: str) -> Any:
+    # numpy's protocol-5 array rebuild, as a writable copy.
+    import numpy as np
+
+    return np.frombuffer(buf, dtype=dtype).reshape(shape, order=order).copy()
+
+
 @functools.lru_cache(maxsize=1)
 def _allowed() -> dict[tuple[str, str], Any]:
     """(module, name) -> object, for every global a pickle of arrays and containers may name."""
     import numpy as np
 
-    multiarray, numeric = _numpy_core("multiarray"), _numpy_core("numeric")
+    multiarray = _numpy_core("multiarray")
     found = {
         ("numpy", "ndarray"): np.ndarray,
         ("numpy", "dtype"): np.dtype,
         ("collections", "OrderedDict"): collections.OrderedDict,
-        ("_codecs", "encode"): codecs.encode,  # how protocol-2 pickles store bytes
+        ("_codecs", "encode"): _latin1_encode,
+        ("codecs", "encode"): _latin1_encode,
     }
     for builtins in ("builtins", "__builtin__"):  # protocols < 3 rebuild these by calling them
         for kind in (set, frozenset, bytearray, complex):
@@ -46,7 +63,7 @@ def _allowed() -> dict[tuple[str, str], Any]:
     for core in ("numpy.core", "numpy._core"):
         found[(f"{core}.multiarray", "_reconstruct")] = multiarray._reconstruct
         found[(f"{core}.multiarray", "scalar")] = multiarray.scalar
-        found[(f"{core}.numeric", "_frombuffer")] = numeric._frombuffer
+        found[(f"{core}.numeric", "_frombuffer")] = _frombuffer
     for name in ("bool_", "int8", "int16", "int32", "int64", "uint8", "uint16", "uint32", "uint64",
                  "float16", "float32", "float64", "complex64", "complex128"):
         found[("numpy", name)] = getattr(np, name)  # dtype classes, as numpy >= 1.25 pickles dtypes
@@ -63,13 +80,13 @@ class RefusedGlobal(pickle.UnpicklingError):
 
 
 class RestrictedUnpickler(pickle.Unpickler):
-    """A ``pickle.Unpickler`` that only resolves numpy array/scalar rebuilders and ``OrderedDict``."""
+    """A ``pickle.Unpickler`` that only resolves the names of the module doc."""
 
     def find_class(self, module: str, name: str) -> Any:
         allowed = _allowed()
         if (module, name) not in allowed:
-            raise RefusedGlobal(f"refusing to load {module}.{name}: only numpy arrays and plain "
-                                "containers are allowed")
+            raise RefusedGlobal(f"refusing to load {module}.{name}, which is not allowed (only numpy "
+                                "arrays and plain containers are)")
         return allowed[(module, name)]
 
 
