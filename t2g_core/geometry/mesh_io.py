@@ -21,14 +21,14 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from t2g_core.domain.taxonomy import PART_DISPLAY
+from t2g_core.domain.part_names import part_key as taxonomy_part_key
 from t2g_core.errors import InputError
+from t2g_core.geometry.obj_text import parse_obj
 from t2g_core.geometry.part_mesh import PartMesh
 
 MESH_SUFFIXES = (".obj", ".ply", ".stl", ".glb", ".gltf")
 POINT_SUFFIXES = (".npy", ".ply")
 LABEL_PROPERTIES = ("label", "part", "labels", "part_id")
-_DISPLAY_TO_KEY = {v: k for k, v in PART_DISPLAY.items()}
 
 
 def sidecar_path(path: str | Path) -> Path:
@@ -38,9 +38,9 @@ def sidecar_path(path: str | Path) -> Path:
 
 
 def part_key(name: str) -> str:
-    """A group name as a part key: lower-case snake_case ('Pump Head' -> 'pump_head')."""
-    clean = " ".join(name.strip().lower().replace("_", " ").replace("-", " ").split())
-    return _DISPLAY_TO_KEY.get(clean, clean.replace(" ", "_") or "part")
+    """A group name as a part key: the taxonomy's key it names ('Pump Head' -> 'pump_head',
+    ``t2g_core.domain.part_names.part_key``), else the name in snake_case ('part' when empty)."""
+    return taxonomy_part_key(name) or "part"
 
 
 def vertex_to_face_labels(faces: np.ndarray, vertex_labels: np.ndarray) -> np.ndarray:
@@ -61,49 +61,6 @@ def _read_sidecar(path: Path) -> dict:
                 raise InputError(f"{cand}: expected an object with a 'part_names' list")
             return data
     return {}
-
-
-def _parse_obj(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, np.ndarray, list[str]]:
-    """Vertices, triangles (polygons fan-split), per-vertex labels or None, per-face group ids, group names.
-
-    trimesh's OBJ reader drops ``o``/``g`` groups and extra vertex numbers, so
-    labels need this small reader; texture and normal indices are ignored.
-    """
-    verts: list[list[float]] = []
-    extra: list[str | None] = []
-    faces: list[tuple[int, int, int]] = []
-    face_group: list[int] = []
-    groups: list[str] = []
-    current = -1
-    try:
-        lines = path.read_text(errors="replace").splitlines()
-        for line in lines:
-            tok = line.split()
-            if not tok or tok[0].startswith("#"):
-                continue
-            if tok[0] == "v":
-                verts.append([float(t) for t in tok[1:4]])
-                extra.append(tok[4] if len(tok) == 5 else None)
-            elif tok[0] == "f":
-                idx = [int(t.split("/")[0]) for t in tok[1:]]
-                idx = [i - 1 if i > 0 else len(verts) + i for i in idx]
-                faces.extend((idx[0], idx[k], idx[k + 1]) for k in range(1, len(idx) - 1))
-                face_group.extend([current] * (len(idx) - 2))
-            elif tok[0] in ("o", "g"):
-                name = " ".join(tok[1:]) or "default"
-                if name not in groups:
-                    groups.append(name)
-                current = groups.index(name)
-    except (ValueError, IndexError) as exc:
-        raise InputError(f"{path}: cannot parse OBJ ({exc}); export it again as a triangulated OBJ") from exc
-    v = np.asarray(verts, dtype=np.float64).reshape(-1, 3)
-    f = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
-    vlabels = None
-    if extra and all(e is not None for e in extra):
-        vals = np.asarray([float(e) for e in extra])
-        if np.all(vals == np.round(vals)):  # a 4th number that is not an integer is a homogeneous w
-            vlabels = vals.astype(np.int64)
-    return v, f, vlabels, np.asarray(face_group, dtype=np.int64), groups
 
 
 def _ply_property(raw: dict, element: str, length: int, path: Path) -> np.ndarray | None:
@@ -178,7 +135,9 @@ def load_mesh(path: str | Path) -> PartMesh:
         raise InputError(f"{path}: no such file")
     names: list[str] = []
     if suffix == ".obj":
-        verts, faces, vlabels, groups, group_names = _parse_obj(path)
+        obj = parse_obj(path.read_text(errors="replace"), str(path))
+        verts, faces, vlabels, groups, group_names = (obj.vertices, obj.faces, obj.vertex_labels, obj.face_groups,
+                                                      obj.group_names)
         if vlabels is not None:
             labels = vertex_to_face_labels(faces, vlabels) if len(faces) else np.zeros(0, np.int64)
         elif len(np.unique(groups[groups >= 0])) > 1:  # one group is just the object's name, not parts
@@ -191,8 +150,6 @@ def load_mesh(path: str | Path) -> PartMesh:
             labels = None
         if len(faces) == 0:
             raise InputError(f"{path}: holds no faces (a point cloud? use load_points / --points)")
-        if faces.min() < 0 or faces.max() >= len(verts):
-            raise InputError(f"{path}: a face refers to a vertex that does not exist")
     else:
         verts, faces, labels, names = _load_trimesh(path)
     side = _read_sidecar(path)

@@ -7,7 +7,7 @@ import pytest
 
 from t2g_core import InputError
 from t2g_core.data.readers import find_affordpose_files, read_affordpose
-from t2g_core.data.readers.obj_text import parse_obj
+from t2g_core.geometry.obj_text import parse_obj
 
 # A 4 cm cube: bottom vertices carry label 5 (wrap-grasp), top ones label 1 (handle-grasp).
 CUBE_V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]) * 0.04

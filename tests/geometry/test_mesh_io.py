@@ -171,3 +171,16 @@ def test_ply_polygon_labels_are_refused(tmp_path):
     (tmp_path / "q.ply").write_text(header + body)
     with pytest.raises(InputError, match="triangulate"):
         load_mesh(tmp_path / "q.ply")
+
+
+def test_obj_groups_follow_the_file_order_and_negative_indices_count_back_from_there(tmp_path):
+    from t2g_core.geometry.obj_text import parse_obj
+
+    text = ("o body\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"
+            "o cap\nv 0 0 1\nv 1 0 1\nv 0 1 1\nf -3 -2 -1\nf 5 6 7\no body\nf 1 3 4\n")
+    obj = parse_obj(text)
+    assert obj.faces.tolist() == [[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 5, 6], [0, 2, 3]]
+    assert obj.face_groups.tolist() == [0, 0, 1, 1, 0] and obj.group_names == ("body", "cap")
+    (tmp_path / "m.obj").write_text(text)
+    mesh = load_mesh(tmp_path / "m.obj")
+    assert mesh.part_names == ("body", "cap") and mesh.face_labels.tolist() == [0, 0, 1, 1, 0]

@@ -29,11 +29,12 @@ from pathlib import Path
 import numpy as np
 
 from t2g_core.data.readers.grasp_record import GraspRecord, grasp_from_mapping
-from t2g_core.data.readers.labels import compact_labels, face_labels_from_vertex_labels
+from t2g_core.data.readers.labels import compact_labels
 from t2g_core.data.readers.mesh_files import check_size
-from t2g_core.data.readers.obj_text import parse_obj
-from t2g_core.data.readers.part_names import category_key, snake
+from t2g_core.domain.part_names import category_key, snake
 from t2g_core.errors import InputError
+from t2g_core.geometry.mesh_io import vertex_to_face_labels
+from t2g_core.geometry.obj_text import ObjMesh, parse_obj
 from t2g_core.geometry.part_mesh import PartMesh
 
 # Vertex label -> affordance, as AffordPose's own part-splitting script names them (in snake_case).
@@ -110,9 +111,9 @@ def read_affordpose(json_path: str | Path, obj_path: str | Path | None = None, *
         obj_path = Path(obj_path)
         if not obj_path.is_file():
             raise InputError(f"object OBJ not found: {obj_path}")
-        obj = parse_obj(obj_path.read_text(), str(obj_path))
+        obj = _parse(obj_path.read_text(), str(obj_path))
     elif k["object_mesh"] in data:
-        obj = parse_obj(_obj_lines(data[k["object_mesh"]], json_path, k["object_mesh"]), f"{json_path}:object")
+        obj = _parse(_obj_lines(data[k["object_mesh"]], json_path, k["object_mesh"]), f"{json_path}:object")
     else:
         raise InputError(f"{json_path}: no {k['object_mesh']!r} key; pass obj_path= or keys={{'object_mesh': ...}}")
     if obj.vertex_labels is None:
@@ -121,7 +122,7 @@ def read_affordpose(json_path: str | Path, obj_path: str | Path | None = None, *
     class_name = data.get(k["class_name"])
     category = category_key(class_name) if isinstance(class_name, str) else None
     names_by_label = {**DEFAULT_PART_MAP, **(dict(part_map) if part_map else {})}.get(category, {})
-    face_raw = face_labels_from_vertex_labels(obj.faces, obj.vertex_labels)
+    face_raw = vertex_to_face_labels(obj.faces, obj.vertex_labels)
     face_labels, values = compact_labels(face_raw)
     part_names = tuple(names_by_label.get(int(v), f"part_{int(v)}") for v in values)
     vertices = obj.vertices * scale
@@ -130,7 +131,7 @@ def read_affordpose(json_path: str | Path, obj_path: str | Path | None = None, *
 
     grasp = grasp_from_mapping(data, keys=mano_keys, source=json_path)
     if k["hand_mesh"] in data:
-        hand = parse_obj(_obj_lines(data[k["hand_mesh"]], json_path, k["hand_mesh"]), f"{json_path}:hand")
+        hand = _parse(_obj_lines(data[k["hand_mesh"]], json_path, k["hand_mesh"]), f"{json_path}:hand")
         grasp.hand_vertices, grasp.hand_faces = hand.vertices * scale, hand.faces
     grasp.extras = {key: _numeric(data[key]) for key in EXTRA_KEYS if key in data}
     affordance = data.get(k["afford_name"])
@@ -147,6 +148,15 @@ def _numeric(value):
         return np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
         return value
+
+
+def _parse(lines, where: str) -> ObjMesh:
+    """``parse_obj`` of an AffordPose mesh, which must have vertices and faces."""
+    obj = parse_obj(lines, where)
+    if not len(obj.vertices) or not len(obj.faces):
+        raise InputError(f"{where}: needs 'v' and 'f' lines; found {len(obj.vertices)} vertices and "
+                         f"{len(obj.faces)} faces")
+    return obj
 
 
 def _obj_lines(value, path: Path, key: str) -> list[str] | str:

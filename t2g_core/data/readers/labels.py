@@ -1,4 +1,5 @@
-"""Move part labels onto mesh faces: from per-vertex labels, or from separate part meshes."""
+"""Part labels of a dataset mesh: renumbered compactly, or taken from separate part meshes
+(per-vertex labels become face labels with ``t2g_core.geometry.mesh_io.vertex_to_face_labels``)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -8,12 +9,6 @@ import trimesh
 from scipy.spatial import cKDTree
 
 from t2g_core.errors import InputError
-
-
-def face_labels_from_vertex_labels(faces: np.ndarray, vertex_labels: np.ndarray) -> np.ndarray:
-    """(F,) label per face: the label at least two of its three vertices share, else its first vertex's."""
-    lab = np.asarray(vertex_labels)[np.asarray(faces)]
-    return np.where(lab[:, 1] == lab[:, 2], lab[:, 1], lab[:, 0])
 
 
 def compact_labels(labels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -28,7 +28,7 @@ import numpy as np
 from t2g_core.data.readers.grasp_record import DEFAULT_KEYS, GraspRecord, grasp_from_mapping
 from t2g_core.data.readers.labels import label_faces_by_nearest_part
 from t2g_core.data.readers.mesh_files import load_mesh
-from t2g_core.data.readers.part_names import category_key, part_key
+from t2g_core.domain.part_names import category_key, part_key
 from t2g_core.domain.safe_pickle import load_pickle
 from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
