@@ -8,20 +8,18 @@ text may be tuned on them.
 from __future__ import annotations
 
 from functools import lru_cache
-from importlib.resources import files
 
 import numpy as np
-import yaml
 
 from t2g_core.domain import taxonomy
+from t2g_core.domain.assets import load_yaml_asset
 from t2g_core.errors import InputError
 
 
 @lru_cache(maxsize=1)
 def free_prompts() -> dict[str, dict[str, tuple[str, ...]]]:
     """category key -> part key -> its free phrasings (each tuple non-empty)."""
-    text = files("t2g_core").joinpath("assets", "eval", "free_prompts.yaml").read_text(encoding="utf-8")
-    raw = yaml.safe_load(text)
+    raw = load_yaml_asset("eval", "free_prompts.yaml")
     return {str(cat): {str(part): tuple(str(p) for p in phrasings) for part, phrasings in parts.items()}
             for cat, parts in raw.items()}
 

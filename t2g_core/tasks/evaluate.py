@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
-from importlib.resources import files
 from pathlib import Path
 
 from tqdm import tqdm
 
+from t2g_core.domain.assets import asset_text
 from t2g_core.errors import InputError
 from t2g_core.tasks.base import TaskParser
 
@@ -29,7 +29,7 @@ class EvalCase:
 def load_cases(path: str | Path | None = None) -> list[EvalCase]:
     """Cases from a JSONL file (default: the shipped evaluation set)."""
     if path is None:
-        text = files("t2g_core").joinpath("assets", "tasks", "eval_tasks.jsonl").read_text(encoding="utf-8")
+        text = asset_text("tasks", "eval_tasks.jsonl")
         where = "eval_tasks.jsonl"
     else:
         try:

@@ -9,12 +9,11 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib.resources import files
 from typing import Mapping
 
-import yaml
 
 from t2g_core.domain import taxonomy
+from t2g_core.domain.assets import load_yaml_asset
 from t2g_core.text.normalize import stem_phrase
 from t2g_core.text.phrase_match import PhraseMatcher
 from t2g_core.text.vocabulary import vocabulary
@@ -78,8 +77,7 @@ def expand(pattern: str) -> list[str]:
 @lru_cache(maxsize=1)
 def knowledge() -> Knowledge:
     """The shipped knowledge base (cached)."""
-    text = files("t2g_core").joinpath("assets", "tasks", "knowledge.yaml").read_text(encoding="utf-8")
-    return build_knowledge(yaml.safe_load(text))
+    return build_knowledge(load_yaml_asset("tasks", "knowledge.yaml"))
 
 
 def build_knowledge(data: dict) -> Knowledge:

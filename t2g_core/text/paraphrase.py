@@ -16,12 +16,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib.resources import files
 
 import numpy as np
-import yaml
 
 from t2g_core.domain import taxonomy
+from t2g_core.domain.assets import load_yaml_asset
 from t2g_core.errors import InputError
 from t2g_core.text.vocabulary import vocabulary
 
@@ -114,8 +113,7 @@ def _possessive(word: str) -> str:
 
 @lru_cache(maxsize=1)
 def _bank() -> dict:
-    text = files("t2g_core").joinpath("assets", "text", "paraphrase_bank.yaml").read_text(encoding="utf-8")
-    return yaml.safe_load(text)
+    return load_yaml_asset("text", "paraphrase_bank.yaml")
 
 
 def _check(category: str, part: str) -> None:

@@ -19,12 +19,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib.resources import files
 from typing import Callable
 
 import numpy as np
-import yaml
 
+from t2g_core.domain.assets import load_yaml_asset
 from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
 
 #: Chosen on the development phrasings (tests/assets/parser_dev_prompts.yaml), never on the frozen ones,
@@ -51,8 +50,7 @@ class MeaningMatch:
 @lru_cache(maxsize=1)
 def part_descriptions() -> dict[str, dict[str, tuple[str, ...]]]:
     """{category: {part: descriptions}} from the shipped asset; every key is a taxonomy key."""
-    text = files("t2g_core").joinpath("assets", "text", "part_descriptions.yaml").read_text(encoding="utf-8")
-    raw = yaml.safe_load(text)
+    raw = load_yaml_asset("text", "part_descriptions.yaml")
     out: dict[str, dict[str, tuple[str, ...]]] = {}
     for category, parts in raw.items():
         known = CATEGORY_BY_KEY[category].parts  # a KeyError here is a broken asset, caught by the tests

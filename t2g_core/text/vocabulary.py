@@ -9,12 +9,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib.resources import files
 from typing import Mapping
 
-import yaml
 
 from t2g_core.domain import taxonomy
+from t2g_core.domain.assets import load_yaml_asset
 from t2g_core.errors import InputError
 from t2g_core.text.normalize import stem_phrase, stem_word
 from t2g_core.text.phrase_match import PhraseMatcher
@@ -96,8 +95,7 @@ def vocabulary(known_parts: KnownParts | None = None) -> Vocabulary:
 
 @lru_cache(maxsize=1)
 def _assets() -> dict:
-    text = files("t2g_core").joinpath("assets", "text", "vocabulary.yaml").read_text(encoding="utf-8")
-    return yaml.safe_load(text)
+    return load_yaml_asset("text", "vocabulary.yaml")
 
 
 @lru_cache(maxsize=16)
