@@ -30,7 +30,7 @@ from t2g_core.gripper.config import GripperConfig
 from t2g_core.metrics.convex_decomposition import VHACD_RESOLUTION, ConvexDecomposition
 from t2g_core.metrics.mass import checked_mass_kg, object_mass_kg
 from t2g_core.metrics.object_cache import ObjectCache, cache_or_temporary
-from t2g_core.metrics.simulation import GRAVITY_M_S2, SOLVER_ITERATIONS, TIME_STEP_S, _gravity
+from t2g_core.metrics.simulation import GRAVITY_M_S2, TIME_STEP_S, _gravity, add_object, reset_world
 
 OBJECT_FRICTION, OBJECT_RESTITUTION = 1.0, 0.0
 FINGER_MASS_KG, PALM_MASS_KG = 0.05, 0.7
@@ -78,15 +78,8 @@ def _gripper(client: int, pose: np.ndarray, opening: float, cfg: GripperConfig) 
 def _hold(client: int, pose: np.ndarray, width: float, parts: ConvexDecomposition, mass_kg: float,
           gravity: list[float], cfg: GripperConfig) -> bool:
     """One grasp from a clean world: True when the object is still between both fingers at the end."""
-    pybullet.resetSimulation(physicsClientId=client)
-    pybullet.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP_S, numSolverIterations=SOLVER_ITERATIONS,
-                                       physicsClientId=client)
-    pybullet.setGravity(0, 0, 0, physicsClientId=client)
-    shape = pybullet.createCollisionShape(pybullet.GEOM_MESH, fileName=str(parts.path), physicsClientId=client)
-    obj = pybullet.createMultiBody(baseMass=mass_kg, baseCollisionShapeIndex=shape,
-                                   basePosition=parts.centre_of_mass.tolist(), physicsClientId=client)
-    pybullet.changeDynamics(obj, -1, lateralFriction=OBJECT_FRICTION, restitution=OBJECT_RESTITUTION,
-                            physicsClientId=client)
+    reset_world(client, [0.0, 0.0, 0.0])
+    obj = add_object(client, parts, mass_kg, OBJECT_FRICTION, OBJECT_RESTITUTION)
     opening = float(cfg.opening(width))
     body, constraint = _gripper(client, pose, opening, cfg)
     for link in (0, 1):

@@ -42,17 +42,32 @@ def _gravity(direction: Sequence[float]) -> list[float]:
     return (GRAVITY_M_S2 * vec / norm).tolist()
 
 
+def reset_world(client: int, gravity: list[float]) -> None:
+    """Empty the client's world and set the protocol's time step, solver iterations and ``gravity`` (m/s^2)."""
+    pybullet.resetSimulation(physicsClientId=client)
+    pybullet.setPhysicsEngineParameter(
+        fixedTimeStep=TIME_STEP_S, numSolverIterations=SOLVER_ITERATIONS, physicsClientId=client
+    )
+    pybullet.setGravity(*gravity, physicsClientId=client)
+
+
+def add_object(client: int, parts: ConvexDecomposition, mass_kg: float, friction: float, restitution: float) -> int:
+    """Add the object (its convex parts, body frame at its centre of mass, ``mass_kg``, ``friction``,
+    ``restitution``) to the client's world; returns its body id."""
+    shape = pybullet.createCollisionShape(pybullet.GEOM_MESH, fileName=str(parts.path), physicsClientId=client)
+    body = pybullet.createMultiBody(baseMass=mass_kg, baseCollisionShapeIndex=shape,
+                                    basePosition=parts.centre_of_mass.tolist(), physicsClientId=client)
+    pybullet.changeDynamics(body, -1, lateralFriction=friction, restitution=restitution, physicsClientId=client)
+    return body
+
+
 def _displacement_m(
     client: int, hand: np.ndarray, indices: list[int], parts: ConvexDecomposition, gravity: list[float],
     stop_above_m: float, mass_kg: float,
 ) -> float:
     """One grasp from a clean world: distance (m) the object's centre of mass moves; stops early
     (returning the distance so far) once it exceeds ``stop_above_m``."""
-    pybullet.resetSimulation(physicsClientId=client)
-    pybullet.setPhysicsEngineParameter(
-        fixedTimeStep=TIME_STEP_S, numSolverIterations=SOLVER_ITERATIONS, physicsClientId=client
-    )
-    pybullet.setGravity(*gravity, physicsClientId=client)
+    reset_world(client, gravity)
     hand_shape = pybullet.createCollisionShape(
         pybullet.GEOM_MESH,
         vertices=hand.tolist(),
@@ -66,16 +81,7 @@ def _displacement_m(
     pybullet.changeDynamics(
         hand_body, -1, lateralFriction=HAND_FRICTION, restitution=HAND_RESTITUTION, physicsClientId=client
     )
-    obj_shape = pybullet.createCollisionShape(
-        pybullet.GEOM_MESH, fileName=str(parts.path), physicsClientId=client
-    )
-    start = parts.centre_of_mass.tolist()
-    obj_body = pybullet.createMultiBody(
-        baseMass=mass_kg, baseCollisionShapeIndex=obj_shape, basePosition=start, physicsClientId=client
-    )
-    pybullet.changeDynamics(
-        obj_body, -1, lateralFriction=OBJECT_FRICTION, restitution=OBJECT_RESTITUTION, physicsClientId=client
-    )
+    obj_body = add_object(client, parts, mass_kg, OBJECT_FRICTION, OBJECT_RESTITUTION)
     moved = 0.0
     for step in range(1, NUM_STEPS + 1):
         pybullet.stepSimulation(physicsClientId=client)
