@@ -90,17 +90,19 @@ def pose_from_joint_state(msg: JointState, prefix: str = DEFAULT_PREFIX) -> tupl
     return values[:NUM_POSE], values[NUM_POSE:]
 
 
+def pose_msg(position, quat_xyzw) -> Pose:
+    """A Pose from a position (3,) m and a unit quaternion (x, y, z, w)."""
+    pose = Pose()
+    pose.position.x, pose.position.y, pose.position.z = (float(v) for v in position)
+    pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = (float(v) for v in quat_xyzw)
+    return pose
+
+
 def pose_array(grasps: GraspSet, header: Header) -> PoseArray:
     """Wrist poses of all grasps, ranked: position = wrist joint (m), orientation = the
     hand's global rotation as a unit quaternion (x, y, z, w)."""
     positions, quats = grasps.wrist_poses()
-    poses = []
-    for p, q in zip(positions.tolist(), quats.tolist()):
-        pose = Pose()
-        pose.position.x, pose.position.y, pose.position.z = p
-        pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = q
-        poses.append(pose)
-    return PoseArray(header=header, poses=poses)
+    return PoseArray(header=header, poses=[pose_msg(p, q) for p, q in zip(positions, quats)])
 
 
 def _kv_text(value: Any) -> str:

@@ -17,11 +17,12 @@ what the node publishes; ``msg_adapters.marker_cdr``), as the hand markers are.
 from __future__ import annotations
 
 import numpy as np
-from geometry_msgs.msg import Pose, PoseArray
+from geometry_msgs.msg import PoseArray
 from std_msgs.msg import Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from msg_adapters.cdr import from_cdr
+from msg_adapters.grasp_msgs import pose_msg
 from msg_adapters.marker_cdr import CdrWriter, marker_stamp, write_marker
 from t2g_core.grasp_set import GraspSet
 from t2g_core.gripper import GripperConfig, GripperGrasps
@@ -42,18 +43,11 @@ def _valid(grasps: GraspSet) -> tuple[GripperGrasps, np.ndarray]:
     return grip, grip.ranks
 
 
-def _pose(position, quat_xyzw) -> Pose:
-    pose = Pose()
-    pose.position.x, pose.position.y, pose.position.z = (float(v) for v in position)
-    pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = (float(v) for v in quat_xyzw)
-    return pose
-
-
 def gripper_pose_array(grasps: GraspSet, header: Header) -> PoseArray:
     """The valid gripper grasps' frames, best ranked first (empty when the set has none)."""
     grip, ranks = _valid(grasps)
     positions, quats = grip.positions_quaternions()
-    return PoseArray(header=header, poses=[_pose(positions[r], quats[r]) for r in ranks])
+    return PoseArray(header=header, poses=[pose_msg(positions[r], quats[r]) for r in ranks])
 
 
 def gripper_markers_cdr(grasps: GraspSet, header: Header, config: GripperConfig = GripperConfig()) -> bytes:

@@ -47,6 +47,7 @@ from t2g_ros.node_runner import node_main
 from t2g_ros.params import GRASP_NODE_NAME as NODE_NAME
 from t2g_ros.params import GRASP_PARAMS as PARAMS
 from t2g_ros.request_queue import LatestSlot, LatestWinsQueue
+from t2g_ros.severity_log import log_at
 
 SUPERSEDED = "superseded by a newer prompt"
 
@@ -169,13 +170,8 @@ class GraspNode(Node):
         for topic, msg in reply.outputs(latency, self.get_name(), max_callback_delay_ms=self.delay.take_ms()):
             self.pubs[topic].publish(msg)
             sent.append(topic)
-        # One call site per severity: rclpy refuses a severity change at the same call site.
-        if reply.level == "OK":
-            self.get_logger().info(f"{req.request_id}: {len(reply.result['grasps'])} grasps in {latency:.2f} s")
-        elif reply.level == "WARN":
-            self.get_logger().warning(f"{req.request_id}: {reply.summary}")
-        else:
-            self.get_logger().error(f"{req.request_id}: {reply.summary}")
+        done = f"{len(reply.result['grasps'])} grasps in {latency:.2f} s" if reply.level == "OK" else reply.summary
+        log_at(self.get_logger(), reply.level, f"{req.request_id}: {done}")
 
     # --- helpers --------------------------------------------------------------------------
     def _log_restart(self) -> None:

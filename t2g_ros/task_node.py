@@ -41,6 +41,7 @@ from t2g_ros import params, qos
 from t2g_ros.node_runner import node_main
 from t2g_ros.params import ParamSpec
 from t2g_ros.request_queue import LatestWinsQueue
+from t2g_ros.severity_log import log_at
 
 NODE_NAME = "t2g_task_node"
 FALLBACK_SOURCE = "offline (fallback"  # how OpenAITaskParser marks an offline answer
@@ -160,13 +161,7 @@ class TaskNode(Node):
             "source": fields["source"], "category": fields["category"], "part": fields["part"],
             "prompt": fields["prompt"], "unknown_object": fields["unknown_object"], "error": None if ok else message,
         }, name=self.get_name()))
-        # One call site per severity: rclpy refuses a severity change at the same call site.
-        if level == "OK":
-            self.get_logger().info(f"{req.request_id}: {message}")
-        elif level == "WARN":
-            self.get_logger().warning(f"{req.request_id}: {message}")
-        else:
-            self.get_logger().error(f"{req.request_id}: {message}")
+        log_at(self.get_logger(), level, f"{req.request_id}: {message}")
 
     def destroy_node(self) -> None:
         """Stop the worker (it finishes the task in hand), then destroy the node."""
