@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 from t2g_core.domain.taxonomy import seen_categories, unseen_categories
-from t2g_core.errors import InputError
+from t2g_core.errors import choose
 
 
 @dataclass(frozen=True)
@@ -67,7 +67,4 @@ PRESETS: dict[str, BuildPreset] = {
 
 def get_preset(name: str) -> BuildPreset:
     """The preset called ``name``; InputError naming the choices otherwise."""
-    try:
-        return PRESETS[name]
-    except KeyError:
-        raise InputError(f"unknown preset {name!r}; choose one of {', '.join(PRESETS)}") from None
+    return choose(PRESETS, name, "build preset")

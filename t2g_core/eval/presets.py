@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, replace
 
-from t2g_core.errors import InputError
+from t2g_core.errors import InputError, choose
 from t2g_core.eval.rows import ROWS
 from t2g_core.models.diffusion.sampler import check_guidance
 
@@ -72,7 +72,4 @@ PRESETS: dict[str, EvalPreset] = {
 
 def get_preset(name: str) -> EvalPreset:
     """The preset called ``name``; InputError naming the choices otherwise."""
-    try:
-        return PRESETS[name]
-    except KeyError:
-        raise InputError(f"unknown eval preset {name!r}; choose one of {', '.join(PRESETS)}") from None
+    return choose(PRESETS, name, "eval preset")

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
-from t2g_core.errors import InputError
+from t2g_core.errors import InputError, choose
 
 
 @dataclass(frozen=True)
@@ -55,12 +55,7 @@ PRESETS: dict[str, SettingsPreset] = {p.name: p for p in (FAST, PAPER)}
 
 def get_preset(name: str | SettingsPreset) -> SettingsPreset:
     """The preset called ``name`` (a preset passes through); InputError naming the choices otherwise."""
-    if isinstance(name, SettingsPreset):
-        return name
-    try:
-        return PRESETS[name]
-    except (KeyError, TypeError):
-        raise InputError(f"unknown settings preset {name!r}; choose one of {', '.join(PRESETS)}") from None
+    return name if isinstance(name, SettingsPreset) else choose(PRESETS, name, "settings preset")
 
 
 def parse_presets(text: str) -> tuple[str, ...]:
