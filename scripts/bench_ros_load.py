@@ -47,6 +47,7 @@ from std_msgs.msg import Header, String
 from tqdm import tqdm
 
 from msg_adapters.point_cloud2 import create_cloud_xyz32
+from t2g_core.bench.synthesis import p50_p95
 from t2g_ros import qos
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -84,12 +85,6 @@ def rss_mb(pid: int) -> dict[str, float]:
     node = _own_rss_mb(pid)
     children = sum(tree(c) for c in _children(pid))
     return {"node": node, "children": children, "total": node + children}
-
-
-def percentiles(values: list[float]) -> dict[str, float | None]:
-    if not values:
-        return {"p50": None, "p95": None}
-    return {"p50": float(np.percentile(values, 50)), "p95": float(np.percentile(values, 95))}
 
 
 class Client:
@@ -170,9 +165,9 @@ def latency(client: Client, sent: dict[str, float]) -> dict:
                 node.append(client.node_latency.get(res["request_id"], float("nan")))
     ros_a, own_a, node_a = np.array(ros), np.array(own), np.array(node)
     seen = np.isfinite(node_a)
-    return {"n": len(ros), "ros": percentiles(ros), "pipeline": percentiles(own),
-            "overhead": percentiles(list(ros_a - own_a)),
-            "node_overhead": percentiles(list((node_a - own_a)[seen]))}
+    return {"n": len(ros), "ros": p50_p95(ros), "pipeline": p50_p95(own),
+            "overhead": p50_p95(list(ros_a - own_a)),
+            "node_overhead": p50_p95(list((node_a - own_a)[seen]))}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -282,7 +277,7 @@ def main(argv: list[str] | None = None) -> int:
             "rss_mb": {**rss, "growth": None if rss["start"] is None or rss["end"] is None
                        else rss["end"]["total"] - rss["start"]["total"]},
             "max_callback_delay_ms": max_delay,
-            "callback_delay_ms_per_status": {**percentiles(delays), "n": len(delays)},
+            "callback_delay_ms_per_status": {**p50_p95(delays), "n": len(delays)},
             "latency_s": {"load": load_latency, "sequential": latency(client, seq_sent)},
         }
         overhead = report["latency_s"]["sequential"]["overhead"]["p50"]

@@ -22,6 +22,7 @@ import torch
 from tqdm import tqdm
 
 from t2g_core import Text2Grasp
+from t2g_core.bench.synthesis import p50_p95
 from t2g_core.cli.output import write_json
 from t2g_core.data.objects import generate_object
 from t2g_core.domain.schema import GRASP_DIM
@@ -35,9 +36,8 @@ from t2g_core.pipeline.text2grasp import PipelineConfig
 
 
 def _stage_table(timings: list[dict[str, float]], cpu: list[float]) -> dict[str, dict[str, float]]:
-    table = {k: {"p50": float(np.percentile([t[k] for t in timings], 50)),
-                 "p95": float(np.percentile([t[k] for t in timings], 95))} for k in timings[0]}
-    table["cpu_total"] = {"p50": float(np.percentile(cpu, 50)), "p95": float(np.percentile(cpu, 95))}
+    table = {k: p50_p95([t[k] for t in timings]) for k in timings[0]}
+    table["cpu_total"] = p50_p95(cpu)
     return table
 
 

@@ -79,8 +79,11 @@ def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def _p50_p95(seconds: list[float]) -> dict[str, float]:
-    p50, p95 = np.percentile(np.asarray(seconds), [50, 95])
+def p50_p95(values: list[float]) -> dict[str, float | None]:
+    """{"p50", "p95"} of ``values`` (None for both when there are none)."""
+    if not len(values):
+        return {"p50": None, "p95": None}
+    p50, p95 = np.percentile(np.asarray(values, dtype=np.float64), [50, 95])
     return {"p50": float(p50), "p95": float(p95)}
 
 
@@ -142,9 +145,9 @@ def run_bench(opts: BenchOptions = BenchOptions(), checkpoints: str | Path | Non
                 t.append(_call(pipes["diffusion"], points, opts, size, opts.seed + r, head)[0])
                 bar.update(1)
             per_call[str(size)] = float(np.median(t))
-    presets = {p: {"latency_s": _p50_p95(walls[p]), "stages_s": {k: float(np.median(v)) for k, v in stages[p].items()},
+    presets = {p: {"latency_s": p50_p95(walls[p]), "stages_s": {k: float(np.median(v)) for k, v in stages[p].items()},
                    "settings": get_preset(p).to_json()} for p in opts.presets}
-    baselines = {name: {"latency_s": _p50_p95(walls[f"baseline:{name}"])} for name in BASELINES}
+    baselines = {name: {"latency_s": p50_p95(walls[f"baseline:{name}"])} for name in BASELINES}
     fast_p50 = presets[head]["latency_s"]["p50"]
     ratios = {f"{head}_over_{name}": fast_p50 / b["latency_s"]["p50"] for name, b in baselines.items()}
     ratios.update({f"{p}_over_{head}": presets[p]["latency_s"]["p50"] / fast_p50 for p in opts.presets[1:]})
