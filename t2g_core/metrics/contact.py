@@ -4,6 +4,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
@@ -28,7 +29,7 @@ def _touching(points: np.ndarray, obj_mesh: PartMesh, threshold_m: float, object
 
 
 def vertices_in_contact(
-    hand_verts,
+    hand_verts: ArrayLike,
     obj_mesh: PartMesh,
     threshold_m: float = CONTACT_THRESHOLD_M,
     *,
@@ -45,7 +46,7 @@ def vertices_in_contact(
 
 
 def grasp_in_contact(
-    hand_verts,
+    hand_verts: ArrayLike,
     obj_mesh: PartMesh,
     threshold_m: float = CONTACT_THRESHOLD_M,
     *,
@@ -59,7 +60,7 @@ def grasp_in_contact(
 
 
 def contact_ratio(
-    hand_verts,
+    hand_verts: ArrayLike,
     obj_mesh: PartMesh,
     threshold_m: float = CONTACT_THRESHOLD_M,
     *,
@@ -70,7 +71,7 @@ def contact_ratio(
 
 
 def fingers_in_contact(
-    hand_verts,
+    hand_verts: ArrayLike,
     tip_ids: Mapping[str, np.ndarray],
     obj_mesh: PartMesh,
     threshold_m: float = FINGER_THRESHOLD_M,

@@ -4,6 +4,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.cluster.vq import kmeans2
 from scipy.stats import entropy as histogram_entropy
 
@@ -30,7 +31,7 @@ def _kmeans(features: np.ndarray, k: int, seed: int) -> tuple[np.ndarray, np.nda
     return best[1], best[2]
 
 
-def diversity(joints, *, num_clusters: int = NUM_CLUSTERS, seed: int = 0) -> tuple[float, float]:
+def diversity(joints: ArrayLike, *, num_clusters: int = NUM_CLUSTERS, seed: int = 0) -> tuple[float, float]:
     """(entropy, cluster_size_cm) of a set of grasps.
 
     joints: (G, 21, 3) m in the object's canonical frame (pool all test
@@ -58,7 +59,7 @@ def diversity(joints, *, num_clusters: int = NUM_CLUSTERS, seed: int = 0) -> tup
     return float(histogram_entropy(counts)), float(size)
 
 
-def per_group_diversity(joints, groups, *, num_clusters: int = OBJECT_CLUSTERS,
+def per_group_diversity(joints: ArrayLike, groups: ArrayLike, *, num_clusters: int = OBJECT_CLUSTERS,
                         seed: int = 0) -> tuple[float | None, float | None]:
     """(entropy, cluster_size_cm) of each group's grasps clustered alone, averaged over groups.
 

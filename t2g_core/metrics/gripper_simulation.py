@@ -21,6 +21,7 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 import pybullet
 from scipy.spatial.transform import Rotation
 
@@ -121,8 +122,8 @@ def _between(client: int, gripper: int, obj: int) -> bool:
 
 
 def gripper_hold(
-    poses,
-    widths,
+    poses: ArrayLike,
+    widths: ArrayLike,
     obj_mesh: PartMesh,
     *,
     config: GripperConfig = GripperConfig(),

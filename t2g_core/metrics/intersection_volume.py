@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 import trimesh
 
 from t2g_core.geometry.inside import contains
@@ -12,8 +13,8 @@ from t2g_core.metrics.voxels import DEFAULT_PITCH_M
 
 
 def solid_intersection_volume_cm3(
-    hand_verts,
-    hand_faces,
+    hand_verts: ArrayLike,
+    hand_faces: ArrayLike,
     obj_mesh: PartMesh,
     pitch_m: float = DEFAULT_PITCH_M,
     *,

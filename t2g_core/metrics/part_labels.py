@@ -7,6 +7,7 @@ a contact point; the part with the most contact points names the grasp.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 import trimesh
 from tqdm import tqdm
 
@@ -48,8 +49,8 @@ def _labelled_points(obj_mesh: PartMesh, obj_points, obj_point_labels) -> tuple[
 
 
 def contact_part_labels(
-    hand_verts,
-    hand_faces,
+    hand_verts: ArrayLike,
+    hand_faces: ArrayLike,
     obj_mesh: PartMesh,
     obj_points=None,
     obj_point_labels=None,
@@ -85,7 +86,7 @@ def contact_part_labels(
     return out
 
 
-def part_accuracy(pred_labels, target_labels) -> float:
+def part_accuracy(pred_labels: ArrayLike, target_labels: ArrayLike) -> float:
     """Percent of grasps whose predicted part index equals the target part index.
 
     pred_labels, target_labels: (G,) int; a prediction of -1 (no contact) is wrong.

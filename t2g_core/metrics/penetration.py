@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 import trimesh
 
 from t2g_core.geometry.part_mesh import PartMesh
@@ -9,7 +10,7 @@ from t2g_core.metrics import validation
 from t2g_core.metrics.object_cache import ObjectCache, cache_or_temporary
 
 
-def penetration_depth_cm(hand_verts, obj_mesh: PartMesh, *, cache: ObjectCache | None = None) -> np.ndarray:
+def penetration_depth_cm(hand_verts: ArrayLike, obj_mesh: PartMesh, *, cache: ObjectCache | None = None) -> np.ndarray:
     """Per-grasp penetration depth in cm, shape (G,).
 
     hand_verts: (G, V, 3) or (V, 3) m, in the object's frame; obj_mesh:

@@ -14,6 +14,7 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 import pybullet
 from tqdm import tqdm
 
@@ -94,8 +95,8 @@ def _displacement_m(
 
 
 def simulation_displacement_cm(
-    hand_verts,
-    hand_faces,
+    hand_verts: ArrayLike,
+    hand_faces: ArrayLike,
     obj_mesh: PartMesh,
     *,
     gravity_dir: Sequence[float] = (0.0, 0.0, -1.0),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 import trimesh
 
 from t2g_core.errors import InputError
@@ -10,7 +11,7 @@ from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.geometry.validate import check_mesh
 
 
-def hand_vertices(hand_verts, name: str = "hand_verts") -> np.ndarray:
+def hand_vertices(hand_verts: ArrayLike, name: str = "hand_verts") -> np.ndarray:
     """Hand vertices as a finite ``(G, V, 3)`` float64 array in metres; ``(V, 3)`` is one grasp."""
     verts = np.asarray(hand_verts, dtype=np.float64)
     if verts.ndim == 2:
@@ -22,7 +23,7 @@ def hand_vertices(hand_verts, name: str = "hand_verts") -> np.ndarray:
     return verts
 
 
-def hand_faces(faces, num_vertices: int, closed: bool = True) -> np.ndarray:
+def hand_faces(faces: ArrayLike, num_vertices: int, closed: bool = True) -> np.ndarray:
     """Hand faces as ``(F, 3)`` int64 indices into the hand vertices.
 
     With ``closed`` the faces must form a closed surface (every edge shared by
