@@ -10,8 +10,7 @@
 - closure: linearised force closure (DexGraspNet): squared norm of the net
   wrench of unit normal forces at the group contacts (torque about their
   centroid in units of 5 cm), for types that hold by opposition; the normals
-  are central differences of the SDF (``NORMAL_STEP_M``), so they stay
-  differentiable in the contact positions;
+  are the SDF grid's gradient at the contacts, held fixed (not differentiated);
 - penetration: summed depth (m) of skin vertices inside the object (SDF);
 - others: summed closeness (m) of skin vertices to the object's other parts
   within ``LABEL_MARGIN_M`` (the contact labeller names the part with most
