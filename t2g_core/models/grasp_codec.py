@@ -12,9 +12,10 @@ from torch import nn
 from t2g_core.domain.schema import GRASP_DIM, SLICES
 
 FINGER_THRESHOLD = 0.5
+Array = np.ndarray | torch.Tensor  # the codec works on either, and returns the kind it is given
 
 
-def pack(pose, betas, transl, fingers):
+def pack(pose: Array, betas: Array, transl: Array, fingers: Array) -> Array:
     """Concatenate the parts, (..., 48), (..., 10), (..., 3), (..., 5) -> (..., 66).
 
     numpy arrays in give a numpy array; tensors give a tensor.
@@ -25,14 +26,14 @@ def pack(pose, betas, transl, fingers):
     return np.concatenate([np.asarray(p) for p in parts], axis=-1)
 
 
-def unpack(vec) -> dict:
+def unpack(vec: Array) -> dict[str, Array]:
     """Views of a (..., 66) array or tensor: ``pose``, ``betas``, ``transl``, ``fingers``."""
     if vec.shape[-1] != GRASP_DIM:
         raise ValueError(f"grasp vectors must have {GRASP_DIM} numbers in the last dim, got shape {tuple(vec.shape)}")
     return {name: vec[..., s] for name, s in SLICES.items()}
 
 
-def binarize_fingers(vec, threshold: float = FINGER_THRESHOLD):
+def binarize_fingers(vec: Array, threshold: float = FINGER_THRESHOLD) -> Array:
     """A copy of (..., 66) grasp vectors with the finger-use dims set to 1 where > threshold, else 0."""
     out = vec.clone() if isinstance(vec, torch.Tensor) else np.array(vec, copy=True)
     f = out[..., SLICES["fingers"]]

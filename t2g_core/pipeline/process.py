@@ -23,6 +23,8 @@ import traceback
 from dataclasses import dataclass
 from typing import Any
 
+from numpy.typing import ArrayLike
+
 from t2g_core.errors import InputError
 from t2g_core.grasp_set import GraspSet
 from t2g_core.pipeline.memory import release_free_memory
@@ -155,7 +157,7 @@ class Text2GraspProcess:
         self._proc, self._conn = proc, parent
         self.load_seconds = time.perf_counter() - start
 
-    def synthesize(self, points, prompt: str, num_grasps: int = 20, seed: int | None = None,
+    def synthesize(self, points: ArrayLike, prompt: str, num_grasps: int = 20, seed: int | None = None,
                    **kwargs: Any) -> GraspSet:
         """As ``Text2Grasp.synthesize`` (same arguments, errors and result).
 

@@ -25,6 +25,7 @@ from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 import torch
 
 from t2g_core.domain.taxonomy import CATEGORY_BY_KEY, PART_DISPLAY, template_prompt
@@ -159,7 +160,7 @@ class Text2Grasp:
         return cls(hand_model, gen, seg, text, config, device=device, meta=meta)
 
     # ------------------------------------------------------------------ public
-    def synthesize(self, points, prompt: str, num_grasps: int = 20, seed: int | None = None, *,
+    def synthesize(self, points: ArrayLike, prompt: str, num_grasps: int = 20, seed: int | None = None, *,
                    category: str | None = None, opt_mode: str | None = None,
                    opt_iterations: int | None = None, diffusion_steps: int | None = None,
                    canonical_prompt: bool | None = None, candidates_per_grasp: int | None = None,
@@ -200,7 +201,7 @@ class Text2Grasp:
             return self._run(points, prompt, int(num_grasps), seed, category, optim, sampling, canonical_prompt,
                              int(candidates), self.config.gripper if gripper is None else gripper)
 
-    def segment(self, points, prompt: str, *, category: str | None = None, seed: int | None = None,
+    def segment(self, points: ArrayLike, prompt: str, *, category: str | None = None, seed: int | None = None,
                 canonical_prompt: bool | None = None) -> PartMask:
         """TextSegNet on its own: the probability that each input point lies on the named part
         (``canonical_prompt`` as in ``synthesize``)."""
