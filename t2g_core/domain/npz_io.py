@@ -7,29 +7,26 @@ the entries are written in sorted order. The files load with ``numpy.load``.
 from __future__ import annotations
 
 import hashlib
-import os
 import zipfile
 from pathlib import Path
 from typing import Iterable, Mapping
 
 import numpy as np
 
+from t2g_core.domain.atomic_file import atomic_path
+
 _FIXED_DATE = (1980, 1, 1, 0, 0, 0)  # the earliest date a zip entry can hold
 
 
 def save_npz(path: str | Path, arrays: Mapping[str, np.ndarray], *, compress: bool = True) -> None:
     """Write ``arrays`` to ``path`` atomically (temporary file, then rename); no pickles allowed."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     method = zipfile.ZIP_DEFLATED if compress else zipfile.ZIP_STORED
-    with zipfile.ZipFile(tmp, "w", compression=method) as zf:
+    with atomic_path(path) as tmp, zipfile.ZipFile(tmp, "w", compression=method) as zf:
         for key in sorted(arrays):
             info = zipfile.ZipInfo(f"{key}.npy", date_time=_FIXED_DATE)
             info.compress_type = method
             with zf.open(info, "w", force_zip64=True) as fid:
                 np.lib.format.write_array(fid, np.asanyarray(arrays[key]), allow_pickle=False)
-    os.replace(tmp, path)
 
 
 def load_npz(path: str | Path) -> dict[str, np.ndarray]:

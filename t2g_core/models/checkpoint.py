@@ -12,12 +12,12 @@ state (``extra``) to its resumable ``last.pt``.
 from __future__ import annotations
 
 import dataclasses
-import os
 from pathlib import Path
 
 import torch
 from torch import nn
 
+from t2g_core.domain.atomic_file import atomic_path
 from t2g_core.errors import InputError
 from t2g_core.models.config import from_dict
 from t2g_core.models.diffusion.model import TextGraspDiff, TextGraspDiffConfig
@@ -62,11 +62,8 @@ def trained_on(meta: dict, manifest: dict) -> bool | None:
 
 def atomic_save(obj: dict, path: str | Path) -> None:
     """``torch.save`` to a temporary file beside ``path``, then rename over it."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    torch.save(obj, tmp)
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp:
+        torch.save(obj, tmp)
 
 
 def save_checkpoint(path: str | Path, model: nn.Module, meta: dict, *, extra: dict | None = None) -> None:

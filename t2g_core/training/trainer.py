@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import time
 from dataclasses import asdict, replace
 from pathlib import Path
@@ -37,6 +36,7 @@ from tqdm.auto import tqdm
 from t2g_core.data.dataset import (
     GraspDataset, PartSegDataset, SplitData, collate_grasps, collate_parts, read_manifest,
 )
+from t2g_core.domain.atomic_file import atomic_path
 from t2g_core.errors import InputError
 from t2g_core.hand import load_hand
 from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
@@ -52,10 +52,9 @@ from t2g_core.training.objectives import OBJECTIVES, prepare_grasps, prepare_par
 from t2g_core.training.prompts import training_prompts
 
 
-def _atomic_json(obj, path: Path) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(obj, indent=2) + "\n")
-    os.replace(tmp, path)
+def _atomic_json(obj: object, path: Path) -> None:
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(obj, indent=2) + "\n")
 
 
 def _rng_state(device: torch.device) -> dict:
