@@ -43,6 +43,7 @@ __all__ = [
     "grasp_result",
     "joint_state",
     "pose_array",
+    "pose_msg",
     "pose_from_joint_state",
     "result_json",
     "stamp_dict",

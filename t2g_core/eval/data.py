@@ -7,8 +7,7 @@ from pathlib import Path
 from typing import TextIO
 
 from t2g_core.eval.objects import ENV_DATA, resolve_data_dir
-from t2g_core.eval.presets import EvalPreset
-from t2g_core.eval.presets import get_preset as get_eval_preset
+from t2g_core.eval.presets import EvalPreset, get_preset as get_eval_preset
 
 
 def preset_data_dir(preset: EvalPreset | str, data_dir: str | os.PathLike | None = None, *, workers: int = 2,

@@ -21,8 +21,8 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import ArrayLike
 import pybullet
+from numpy.typing import ArrayLike
 from scipy.spatial.transform import Rotation
 
 from t2g_core.errors import InputError

@@ -7,8 +7,8 @@ a contact point; the part with the most contact points names the grasp.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike
 import trimesh
+from numpy.typing import ArrayLike
 from tqdm import tqdm
 
 from t2g_core.errors import InputError

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike
 import trimesh
+from numpy.typing import ArrayLike
 
 from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh

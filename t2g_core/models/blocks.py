@@ -84,20 +84,23 @@ class ContextGroups:
     """The query rows of each of a few contexts, found once for a sampling run: finding them anew
     in every layer and step would cost a device sync each time on a GPU.
 
-    rows: per context row p (in order), the long tensor of query rows that attend to it; size:
-    the number of query rows (B) in all.
+    rows: per context row p (in order), the long tensor of query rows that attend to it.
     """
 
     rows: tuple[torch.Tensor, ...]
-    size: int
+
+    @property
+    def size(self) -> int:
+        """The number of query rows (B) in all."""
+        return sum(len(r) for r in self.rows)
 
     @classmethod
     def of(cls, index: torch.Tensor, contexts: int) -> "ContextGroups":
         """Groups of ``index`` (B,) long over ``contexts`` rows; IndexError where it names another row."""
-        rows = tuple((index == row).nonzero().squeeze(1) for row in range(contexts))
-        if sum(len(r) for r in rows) != len(index):  # as the gather would, refuse a row that is not there
+        groups = cls(tuple((index == row).nonzero().squeeze(1) for row in range(contexts)))
+        if groups.size != len(index):  # as the gather would, refuse a row that is not there
             raise IndexError(f"index names context rows outside 0..{contexts - 1}")
-        return cls(rows, len(index))
+        return groups
 
 
 def context_rows(index: torch.Tensor | None, contexts: int) -> "torch.Tensor | ContextGroups | None":

@@ -25,8 +25,8 @@ from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
 import numpy as np
-from numpy.typing import ArrayLike
 import torch
+from numpy.typing import ArrayLike
 
 from t2g_core.domain.taxonomy import CATEGORY_BY_KEY, PART_DISPLAY, template_prompt
 from t2g_core.errors import InputError
