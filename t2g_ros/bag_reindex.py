@@ -49,6 +49,7 @@ from rosbags.rosbag2.storage_sqlite3 import Sqlite3Reader
 from rosbags.typesys import Stores, get_typestore
 from ruamel.yaml import YAML
 
+from t2g_core.domain.atomic_file import atomic_path
 from t2g_core.errors import InputError
 
 __all__ = ["STORAGE_SUFFIXES", "ReindexSummary", "reindex"]
@@ -329,6 +330,5 @@ def _yaml_text(data: Any) -> str:
 
 def _write_yaml(path: Path, data: Any) -> None:
     """Write ``data`` as YAML to ``path`` atomically (a reader never sees half a file)."""
-    tmp = path.with_suffix(".yaml.tmp")
-    tmp.write_text(_yaml_text(data), "utf8")
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp:
+        tmp.write_text(_yaml_text(data), "utf8")

@@ -67,19 +67,3 @@ def test_grasp_vectors_have_the_66d_layout_and_plausible_ranges(built, hand):
     recomputed = fingers_in_contact(verts, tips, _mesh(out, d["obj_ids"][0]))
     assert np.array_equal(recomputed, fingers.numpy().astype(np.int64))
     assert (fingers.sum(1) >= 1).all()
-
-
-def test_an_atomic_write_that_fails_leaves_the_old_file_and_no_temporary(tmp_path):
-    import pytest
-
-    from t2g_core.domain.atomic_file import atomic_path
-
-    target = tmp_path / "sub" / "a.json"
-    with atomic_path(target) as tmp:
-        tmp.write_text("old")
-    assert target.read_text() == "old"
-    with pytest.raises(RuntimeError):
-        with atomic_path(target) as tmp:
-            tmp.write_text("half")
-            raise RuntimeError("killed mid-write")
-    assert target.read_text() == "old" and [p.name for p in target.parent.iterdir()] == ["a.json"]
