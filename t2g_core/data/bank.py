@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from t2g_core.data.object_shard import dataset_build_key
 from t2g_core.data.plan import ObjectJob, centred_object, job_rng, plan_jobs
 from t2g_core.data.presets import BuildPreset
 from t2g_core.data.shards import COUNT_FIELDS, Shard, load_shard, save_shard, shard_is_current, shard_path
@@ -56,8 +57,6 @@ def export_bank(data_dir: str | Path, out: str | Path, preset: BuildPreset | Non
     manifest_path = Path(data_dir) / "manifest.json"
     manifest = json.loads(manifest_path.read_text()) if manifest_path.is_file() else {}
     if preset is not None:
-        from t2g_core.data.build import dataset_build_key  # the build sits above the bank
-
         if dataset_build_key(preset, seed, hand) not in keys:
             raise InputError(f"the shards of {data_dir} were not built with preset {preset.name!r}, seed {seed} "
                              f"and hand {hand!r} by this code")

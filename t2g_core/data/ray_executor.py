@@ -22,7 +22,7 @@ _KITS: dict = {}  # per Ray worker process: (hand, mano_path) -> HandKit
 def _build_remote(job, preset, seed: int, key: str, hand: str, mano_path: str | None):
     import torch
 
-    from t2g_core.data.build import build_object
+    from t2g_core.data.object_shard import build_object
     from t2g_core.data.grasps.scene import hand_kit
     from t2g_core.hand import load_hand
 

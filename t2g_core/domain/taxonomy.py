@@ -6,7 +6,7 @@ prompt parser and the task parser. Names are lower-case snake_case keys;
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 
 @dataclass(frozen=True)

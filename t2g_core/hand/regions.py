@@ -82,7 +82,7 @@ def palm_vertex_ids(vertices: np.ndarray, normals: np.ndarray, weights: np.ndarr
     return np.flatnonzero(keep)
 
 
-def palmar_vertex_mask(vertices: np.ndarray, normals: np.ndarray, weights: np.ndarray, rest_joints: np.ndarray,
+def palmar_vertex_mask(normals: np.ndarray, weights: np.ndarray, rest_joints: np.ndarray,
                        frames: np.ndarray, tip_ids: np.ndarray, *, min_facing: float = -0.5) -> np.ndarray:
     """(V,) bool: the skin a person grasps with, the palm and the finger pads and sides.
 
@@ -91,7 +91,7 @@ def palmar_vertex_mask(vertices: np.ndarray, normals: np.ndarray, weights: np.nd
     within 120 degrees of it: pads and sides, not the nail or the knuckles'
     backs); a palm vertex (dominant joint the wrist) when it does not face
     away from the palm normal that way; fingertip ids
-    ``tip_ids`` always count. vertices/normals (V, 3) at rest; weights (V, 16);
+    ``tip_ids`` always count. normals (V, 3) at rest; weights (V, 16);
     rest_joints (16, 3); frames (15, 3, 3) anatomical frames (row 1 the flexion direction).
     """
     dominant = weights.argmax(axis=1)

@@ -9,7 +9,8 @@ import pytest
 
 from t2g_core.cli import main
 from t2g_core.data.bank import export_bank
-from t2g_core.data.build import build_dataset, build_object
+from t2g_core.data.build import build_dataset
+from t2g_core.data.object_shard import build_object
 from t2g_core.data.plan import job_rng, plan_jobs
 from t2g_core.data.grasps.scene import hand_kit
 from t2g_core.domain.npz_io import load_npz, sha256_files

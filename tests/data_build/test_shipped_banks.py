@@ -6,7 +6,7 @@ import json
 import pytest
 
 from t2g_core.data.bank import BANKS_DIR
-from t2g_core.data.build import dataset_build_key
+from t2g_core.data.object_shard import dataset_build_key
 from t2g_core.data.presets import get_preset
 from t2g_core.domain.npz_io import load_npz
 

@@ -37,8 +37,6 @@ CLOSE_M = 0.01  # alignment counts fully within about this distance
 LABEL_MARGIN_M = 0.008  # a little beyond the labeller's 5 mm contact distance
 DORSAL_MARGIN_M = 0.004  # twice the filters' 2 mm touch distance
 TORQUE_SCALE_M = 0.05
-NORMAL_STEP_M = 0.004  # about one SDF cell: smooth normals
-_STEPS = torch.cat([torch.eye(3), -torch.eye(3)]) * NORMAL_STEP_M  # (6, 3)
 
 
 @dataclass(frozen=True)
@@ -79,7 +77,7 @@ class BatchSpec:
                          self.prior_weight[idx], self.press[idx])
 
 
-def group_contacts(kit: HandKit, scene: ObjectScene, spec: BatchSpec, world: SubsetOutput, fields: torch.Tensor
+def group_contacts(kit: HandKit, world: SubsetOutput, fields: torch.Tensor
                    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
     """Per hand and contact group: the nearest candidate's distance (B, G) m to the hand's part
     (the SDF, negative, where the candidate is inside the object),
@@ -94,12 +92,6 @@ def group_contacts(kit: HandKit, scene: ObjectScene, spec: BatchSpec, world: Sub
     return dist, torch.gather(world.vertices, 1, idx), torch.gather(world.normals, 1, idx)
 
 
-def object_normals(scene: ObjectScene, x: torch.Tensor) -> torch.Tensor:
-    """Outward unit normals (..., 3) of the object at points x (..., 3): central differences of the SDF."""
-    probe = scene.sdf.query(x[..., None, :] + _STEPS.to(x))  # (..., 6), SDF only
-    return torch.nn.functional.normalize(probe[..., :3] - probe[..., 3:], dim=-1)
-
-
 def grasp_energy(kit: HandKit, scene: ObjectScene, spec: BatchSpec, world: SubsetOutput, q: torch.Tensor,
                  near_points: torch.Tensor, offset: torch.Tensor, w: EnergyWeights) -> dict[str, torch.Tensor]:
     """All weighted terms (B,) and their sum under ``"total"``.
@@ -109,7 +101,7 @@ def grasp_energy(kit: HandKit, scene: ObjectScene, spec: BatchSpec, world: Subse
     offset: (B,) target contact distance (m; negative presses into the surface).
     """
     fields = scene.query(world.vertices, spec.part)  # (B, S, 3)
-    dist, pos, nrm = group_contacts(kit, scene, spec, world, fields)
+    dist, pos, nrm = group_contacts(kit, world, fields)
     act = spec.active
     terms = {"contact": w.contact * (act * (dist - offset[:, None]).abs()).sum(1)}
     obj_normal = torch.nn.functional.normalize(scene.sdf.gradient(pos), dim=-1)  # outward, no grad

@@ -201,7 +201,7 @@ def hand_kit(hand: torch.nn.Module) -> HandKit:
 
     lower, upper = synergy_limits(hand.limit_lower, hand.limit_upper)
     fingers = rest_j[DIGIT_JOINTS["middle"][0]] - rest_j[0]
-    palmar = palmar_vertex_mask(rest_v, skin.vertex_normals, hand.layer.lbs_weights.detach().cpu().numpy(),
+    palmar = palmar_vertex_mask(skin.vertex_normals, hand.layer.lbs_weights.detach().cpu().numpy(),
                                 rest_j[:16], hand.frames.cpu().numpy(), tips)
     return HandKit(
         hand=hand, subset=subset, groups=names, cand_rows=cand_rows, cand_group=cand_group,
