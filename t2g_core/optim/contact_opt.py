@@ -15,14 +15,10 @@ paper's 1e-2, 1e-5, 1e-4), written out over one packed (G, 61) parameter
 tensor with preallocated moments (the same updates as ``torch.optim.Adamax``).
 Each grasp stops on its own once its energy stops falling (``tolerance``):
 the batch is compacted to the grasps still moving, so converged grasps cost
-nothing more. With ``prune_at`` the batch is also cut once, at that
-iteration, to the ``prune_share`` of its grasps with the lowest energy: when
-more grasps are made than returned, the ones already behind stop early (they
-keep the parameters they had and are still scored, so none is lost).
+nothing more.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import torch
@@ -56,10 +52,6 @@ class OptimConfig:
     # ``window`` iterations (0: every grasp runs all ``iterations``, the paper's budget).
     tolerance: float = 0.0
     window: int = 10
-    # At iteration ``prune_at`` (0: never) only the ``prune_share`` of the grasps still moving with
-    # the lowest energy go on; the others stop there.
-    prune_at: int = 0
-    prune_share: float = 1.0
 
     def __post_init__(self) -> None:
         if self.mode not in OPT_MODES:
@@ -70,10 +62,6 @@ class OptimConfig:
             raise ValueError(f"tolerance must lie in [0, 1), got {self.tolerance}")
         if self.window < 1:
             raise ValueError(f"window must be >= 1, got {self.window}")
-        if self.prune_at < 0:
-            raise ValueError(f"prune_at must be >= 0, got {self.prune_at}")
-        if not 0.0 < self.prune_share <= 1.0:
-            raise ValueError(f"prune_share must lie in (0, 1], got {self.prune_share}")
 
     @property
     def weights(self) -> dict[str, float]:
@@ -278,15 +266,11 @@ def _descend(hand, x, fingers, pose0, obj: ObjectField, cfg: OptimConfig, tips, 
             e = total.detach()
             if reference is not None:
                 moving = (reference - e) > cfg.tolerance * reference
+                done = ~moving
+                # converged grasps keep the parameters their energy was measured at (before this step)
+                x[batch.rows[done]] = batch.x[done]
+                ran[batch.rows[done]] = it
             reference = e
-        if it == cfg.prune_at > 0 and cfg.prune_share < 1.0:
-            ahead = _lowest(total.detach(), cfg.prune_share)
-            moving = ahead if moving is None else moving & ahead
-        if moving is not None:
-            done = ~moving
-            # stopped grasps keep the parameters their energy was measured at (before this step)
-            x[batch.rows[done]] = batch.x[done]
-            ran[batch.rows[done]] = it
         # Sum over grasps: each grasp's gradient is independent of the others.
         total.sum().backward()
         batch.step(neg_lr, it + 1)
@@ -294,13 +278,6 @@ def _descend(hand, x, fingers, pose0, obj: ObjectField, cfg: OptimConfig, tips, 
             if not bool(moving.any()):
                 return
             batch.keep(moving)
-            reference = None if reference is None else reference[moving]
+            reference = reference[moving]
     x[batch.rows] = batch.x
     ran[batch.rows] = cfg.iterations
-
-
-def _lowest(e: torch.Tensor, share: float) -> torch.Tensor:
-    """(A,) bool: the ``ceil(share * A)`` entries of e (A,) with the lowest values (ties: the first)."""
-    keep = torch.zeros(len(e), dtype=torch.bool, device=e.device)
-    keep[torch.sort(e, stable=True).indices[:math.ceil(share * len(e))]] = True
-    return keep

@@ -29,9 +29,7 @@ class SettingsPreset:
     larger steps to travel as far); opt_closure: the weight of the
     optimiser's force-closure term (``OptimConfig.w_closure``; 0: the paper's
     energy, without it); candidates_per_grasp: grasps made, optimised and
-    scored per grasp returned; opt_prune_at, opt_prune_share: at that
-    iteration only that share of the grasps still moving, those with the
-    lowest energy, go on (0, 1.0: all go on; ``OptimConfig.prune_at``).
+    scored per grasp returned.
     """
 
     name: str
@@ -43,8 +41,6 @@ class SettingsPreset:
     opt_lr_scale: float
     opt_closure: float
     candidates_per_grasp: int
-    opt_prune_at: int = 0
-    opt_prune_share: float = 1.0
 
     def to_json(self) -> dict:
         return asdict(self)

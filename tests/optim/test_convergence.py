@@ -1,5 +1,5 @@
 """The packed Adamax and the per-grasp stop: the same steps as ``torch.optim.Adamax`` on the same energy,
-grasps that converge (or fall behind at the prune) stop early and keep what they had, the others run on."""
+grasps that converge stop early and keep what they had, the others run on."""
 import numpy as np
 import pytest
 import torch
@@ -84,23 +84,6 @@ def test_converged_grasps_stop_and_keep_their_parameters(setup):
     assert (e_early <= e_full * 1.5 + 1e-3).all(), (e_early, e_full)
 
 
-def test_the_prune_stops_the_grasps_behind_and_lets_the_best_run_on(setup):
-    skin, field, pose, betas, transl, fingers = setup
-    cfg = OptimConfig(iterations=40, prune_at=8, prune_share=0.5)
-    res = optimise_grasps(skin, pose, betas, transl, fingers, field, cfg)
-    at_prune = optimise_grasps(skin, pose, betas, transl, fingers, field, OptimConfig(iterations=8))
-    full = optimise_grasps(skin, pose, betas, transl, fingers, field, OptimConfig(iterations=40))
-    behind = res.iterations == 8
-    assert behind.sum() == 3 and (res.iterations[~behind] == 40).all()  # half of 6 go on
-    # the ones that stopped had the highest energy at the prune, and keep their parameters of then
-    e8 = total_energy(at_prune.losses, cfg)
-    assert e8[behind].min() >= e8[~behind].max()
-    torch.testing.assert_close(res.pose[behind], at_prune.pose[behind], rtol=0, atol=1e-6)
-    # the others run as if none had stopped (grasps are independent)
-    torch.testing.assert_close(res.pose[~behind], full.pose[~behind], rtol=0, atol=1e-5)
-    torch.testing.assert_close(res.transl[~behind], full.transl[~behind], rtol=0, atol=1e-6)
-
-
 def test_the_returned_losses_are_those_of_the_returned_parameters(setup):
     skin, field, pose, betas, transl, fingers = setup
     cfg = OptimConfig(iterations=30, tolerance=0.05, window=5)
@@ -119,7 +102,3 @@ def test_inputs_are_not_modified_and_bad_settings_are_refused(setup):
         OptimConfig(tolerance=-0.1)
     with pytest.raises(ValueError, match="window"):
         OptimConfig(window=0)
-    with pytest.raises(ValueError, match="prune_share"):
-        OptimConfig(prune_share=0.0)
-    with pytest.raises(ValueError, match="prune_at"):
-        OptimConfig(prune_at=-1)
