@@ -4,11 +4,12 @@
 shard: the object rebuilt from its seed, its ground-truth grasps from
 ``t2g_core.data.grasps``. ``dataset_build_key`` names what the shard's
 content depends on: the preset, seed and hand, and ``code_digest``, a digest
-of the code that makes shards (this module and every ``t2g_core`` module it
-imports, read from the source: the object generators, the synthesiser, the
-geometry, the filters' metrics; and the hand package). The code that runs jobs (``t2g_core.data.build``'s
-worker processes, ``t2g_core.data.ray_executor``) is not part of it, so
-changing how a build runs keeps built shards and shipped grasp banks current.
+of the code that makes shards (every ``t2g_core`` module this one and the
+hand loader import, read from the source: the object generators, the
+synthesiser, the geometry, the filters' metrics, the hand model). The code
+that runs jobs (``t2g_core.data.build``'s worker processes,
+``t2g_core.data.ray_executor``) is not part of it, so changing how a build
+runs keeps built shards and shipped grasp banks current.
 """
 from __future__ import annotations
 
