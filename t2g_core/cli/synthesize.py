@@ -9,12 +9,16 @@ import numpy as np
 from t2g_core.cli.output import write_json
 
 MESH_SAMPLES = 4096
+UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}  # metres per unit of an input file
 
 
 def add_input_args(p: argparse.ArgumentParser) -> None:
     src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--mesh", help="object mesh (.obj .ply .stl .glb), metres")
-    src.add_argument("--points", help="point cloud (.npy (N,3) or .ply), metres")
+    src.add_argument("--mesh", help="object mesh (.obj .ply .stl .glb), metres unless --units says otherwise")
+    src.add_argument("--points", help="point cloud (.npy (N,3) or .ply), metres unless --units says otherwise")
+    p.add_argument("--units", choices=tuple(UNITS), default="m",
+                   help="length unit of the --mesh or --points file (default m); it is scaled to metres, and "
+                   "every result is in metres")
     p.add_argument("--prompt", required=True, help='e.g. "grasp the handle of the mug"')
     p.add_argument("--category", help="object category when the prompt does not name it")
     p.add_argument("--seed", type=int, default=None)
@@ -30,13 +34,16 @@ def add_input_args(p: argparse.ArgumentParser) -> None:
 
 
 def load_input(args) -> np.ndarray:
-    """(N, 3) points in metres from --mesh (surface samples) or --points."""
+    """(N, 3) points in metres from --mesh (surface samples) or --points, in the file's frame scaled
+    from ``--units``."""
     from t2g_core.geometry.mesh_io import load_mesh, load_points
     from t2g_core.geometry.sampling import sample_surface
 
     if args.mesh:
-        return sample_surface(load_mesh(args.mesh), MESH_SAMPLES, seed=0 if args.seed is None else args.seed).points
-    return load_points(args.points)
+        points = sample_surface(load_mesh(args.mesh), MESH_SAMPLES, seed=0 if args.seed is None else args.seed).points
+    else:
+        points = load_points(args.points)
+    return points if args.units == "m" else np.asarray(points, dtype=np.float64) * UNITS[args.units]
 
 
 def load_pipeline(args):

@@ -30,6 +30,20 @@ def test_synthesize_makes_gripper_grasps_for_the_gripper_asked_for(tmp_path, mug
     assert main(base + ["--gripper-max-width", "-1"]) == 2 and "max_width" in capsys.readouterr().err
 
 
+def test_a_cloud_in_millimetres_takes_units_mm_and_gives_the_same_grasps_in_metres(tmp_path, mug_cloud, capsys):
+    m, mm = tmp_path / "m.npy", tmp_path / "mm.npy"
+    np.save(m, mug_cloud)
+    np.save(mm, mug_cloud * 1000.0)
+    base = ["synthesize", "--prompt", "grasp the handle of the mug", "--num", "3", "--seed", "0",
+            "--out", str(tmp_path / "o")]
+    assert main(base + ["--points", str(mm)]) == 2
+    assert "millimetres" in capsys.readouterr().err  # without --units it says what the file looks like
+    assert main(base + ["--points", str(m), "--json", str(tmp_path / "m.json")]) == 0
+    assert main(base + ["--points", str(mm), "--units", "mm", "--json", str(tmp_path / "mm.json")]) == 0
+    a, b = (json.loads((tmp_path / f"{n}.json").read_text())["grasps"] for n in ("m", "mm"))
+    np.testing.assert_allclose([g["transl"] for g in b], [g["transl"] for g in a], atol=1e-4)
+
+
 def test_synthesize_bad_prompt_exits_2(tmp_path, mug_cloud, capsys):
     pts = tmp_path / "cloud.npy"
     np.save(pts, mug_cloud)
