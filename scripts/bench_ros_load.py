@@ -9,7 +9,8 @@ process, and reports:
 
 - crashed: whether the node died (target: no);
 - rss_mb: the node's resident memory (with its inference process) after its first result and at the end,
-  and the growth between them (target < 50 MB);
+  and the growth between them (target < 50 MB); samples every 10 s and their trend (MB per minute,
+  a least-squares slope: a leak shows there, warm-up hardly);
 - results: every prompt answered (ok, superseded by a newer prompt, or
   failed), none left unanswered;
 - max_callback_delay_ms: the worst executor delay the node's own timer saw,
@@ -68,6 +69,15 @@ def _children(pid: int) -> list[int]:
     for task in Path(f"/proc/{pid}/task").iterdir():
         out += [int(c) for c in (task / "children").read_text().split()]
     return out
+
+
+def _trend(samples: list[tuple[int, float]]) -> float | None:
+    """MB per minute: the least-squares slope of the (s, MB) samples, which warm-up after the first
+    result moves less than the end-minus-start growth does (None below three samples)."""
+    if len(samples) < 3:
+        return None
+    t, mb = np.array(samples, dtype=np.float64).T
+    return float(np.polyfit(t / 60.0, mb, 1)[0])
 
 
 def _own_rss_mb(pid: int) -> float:
@@ -275,7 +285,7 @@ def main(argv: list[str] | None = None) -> int:
             "all_answered": len(outcomes) == len(load_prompts),
             "crashed": crashed,
             "rss_mb": {**rss, "growth": None if rss["start"] is None or rss["end"] is None
-                       else rss["end"]["total"] - rss["start"]["total"]},
+                       else rss["end"]["total"] - rss["start"]["total"], "trend_mb_per_min": _trend(rss["samples"])},
             "max_callback_delay_ms": max_delay,
             "callback_delay_ms_per_status": {**p50_p95(delays), "n": len(delays)},
             "latency_s": {"load": load_latency, "sequential": latency(client, seq_sent)},
