@@ -37,6 +37,19 @@ def test_rebuilding_an_object_gives_the_same_shard(built, small_preset, hand):
         assert np.array_equal(getattr(again, name), getattr(stored, name)), name
 
 
+def test_worker_processes_replaced_after_each_object_build_the_same_shards(built, small_preset, tmp_path,
+                                                                          monkeypatch):
+    from t2g_core.data import build
+
+    out, manifest = built
+    monkeypatch.setattr(build, "OBJECTS_PER_WORKER", 1)  # every object in a fresh worker process
+    again = build_dataset(small_preset, tmp_path, workers=2, seed=3, progress=False)
+    assert again["build_key"] == manifest["build_key"] and again["hash"] == manifest["hash"]
+    for job in plan_jobs(small_preset):
+        a, b = load_shard(shard_path(out, job.obj_id)), load_shard(shard_path(tmp_path, job.obj_id))
+        assert np.array_equal(a.vec, b.vec) and np.array_equal(a.points, b.points), job.obj_id
+
+
 def test_interrupted_build_resumes_and_matches(built, small_preset, tmp_path):
     out, manifest = built
     first = plan_jobs(small_preset)[0]
