@@ -11,11 +11,17 @@ counts as the same clean stop); every node is then
 destroyed (each stops and joins its worker threads in ``destroy_node``) and
 rclpy shut down, and the exit code is 0. A refused parameter or a model that
 cannot load ends the process with a one-line error and exit code 2.
+
+For a node that seems stuck, ``kill -USR1 PID`` prints the stack of every
+thread to stderr (``faulthandler``) and the node goes on; a stop that takes
+longer than ``STOP_STACK_DUMP_S`` prints them by itself.
 """
 from __future__ import annotations
 
 import argparse
+import faulthandler
 import os
+import signal
 import sys
 from typing import Callable, Sequence
 
@@ -31,6 +37,7 @@ from t2g_ros import params
 from t2g_ros.params import ParamSpec
 
 EXIT_BAD_SETUP = 2
+STOP_STACK_DUMP_S = 20.0  # a clean stop takes well under a second; one this slow says where it waits
 
 
 def parse_cli(prog: str, description: str, epilog: str, args: Sequence[str] | None) -> list[str]:
@@ -46,6 +53,7 @@ def parse_cli(prog: str, description: str, epilog: str, args: Sequence[str] | No
 
 def run_nodes(factories: Sequence[Callable[[], Node]], argv: list[str]) -> int:
     """Create the nodes (in order) after ``rclpy.init(args=argv)`` and spin them until shutdown."""
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     rclpy.init(args=argv)
     nodes: list[Node] = []
     executor = SingleThreadedExecutor()
@@ -65,10 +73,14 @@ def run_nodes(factories: Sequence[Callable[[], Node]], argv: list[str]) -> int:
         print(f"{os.path.basename(argv[0])}: error: {exc}", file=sys.stderr)
         code = EXIT_BAD_SETUP
     finally:
-        executor.shutdown()
-        for node in reversed(nodes):
-            node.destroy_node()
-        rclpy.try_shutdown()
+        faulthandler.dump_traceback_later(STOP_STACK_DUMP_S)
+        try:
+            executor.shutdown()
+            for node in reversed(nodes):
+                node.destroy_node()
+            rclpy.try_shutdown()
+        finally:
+            faulthandler.cancel_dump_traceback_later()
     return code
 
 

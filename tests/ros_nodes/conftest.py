@@ -110,6 +110,8 @@ class Graph:
         try:
             return proc.wait(timeout)
         except subprocess.TimeoutExpired:
+            proc.send_signal(signal.SIGUSR1)  # the node prints every thread's stack: where it waits
+            time.sleep(2.0)
             raise AssertionError(f"{name} still running {timeout} s after signal {sig}:\n{self.log(name)}") from None
 
     def close(self) -> None:

@@ -43,3 +43,23 @@ def test_an_rcl_error_on_a_live_context_propagates(monkeypatch, made):
     with pytest.raises(_rclpy.RCLError):
         node_runner.run_nodes([make], ["t2g_runner_probe"])
     assert not rclpy.ok()  # shut down on the way out all the same
+
+
+def test_sigusr1_prints_every_threads_stack_and_the_node_goes_on(ros, tmp_path):
+    import signal
+    import time
+
+    g = ros.Graph(tmp_path)
+    try:
+        g.start("task", ros.module_cmd("t2g_ros.task_node", "-p", "backend:=offline"))
+        g.wait_for_log("task", "ready")
+        since = g.mark("task")
+        g.procs["task"].send_signal(signal.SIGUSR1)
+        g.wait_for_log("task", "most recent call first", timeout=20.0, since=since)
+        time.sleep(1.0)  # the whole dump
+        dump = g.log("task")[since:]
+        assert "in _work" in dump and "in spin" in dump  # the worker thread and the spinning main thread
+        assert g.procs["task"].poll() is None  # still serving
+        assert g.stop("task", signal.SIGINT) == 0
+    finally:
+        g.close()
