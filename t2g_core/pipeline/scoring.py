@@ -43,8 +43,7 @@ def score_grasps(
     points; 0 without contact).
     """
     with torch.no_grad():
-        vals = field.query(vertices)
-    sdf = vals[..., SDF].cpu().numpy()
+        sdf = field.query(vertices, channels=(SDF,))[..., 0].cpu().numpy()
     pen_cm = np.clip(-sdf.min(axis=1), 0.0, None) * 100.0
     tips = np.stack([np.abs(sdf[:, tip_ids[f].cpu().numpy()]).min(axis=1) for f in FINGERS], axis=1)
     use = np.asarray(fingers, dtype=np.float64)
