@@ -136,45 +136,54 @@ def closure(vertices: torch.Tensor, tips: torch.Tensor, use: torch.Tensor, obj: 
 
 
 class _SurfaceTerms(torch.autograd.Function):
-    """Contact and penetration terms from one field lookup, with a written-out backward pass.
+    """Contact and penetration terms from the field's lookups, with a written-out backward pass.
 
     xyz (3, G, V) hand vertices (coordinate first), tips (5, K) vertex ids, weight (G, 5) of each
     finger's tip distance -> contact (G,) m (weighted closest-tip distances), penetration (G,) m^2
-    (squared depths summed over the vertices), max_depth (G,) m (not differentiated).
-    Gradients equal autograd's through ``ObjectField.query`` (tests/perf_checks).
+    (squared depths summed over the vertices), max_depth (G,) m (not differentiated). The SDF is
+    looked up at every vertex, the distance to the named part only at the tip sets (the one term
+    that reads it). Gradients equal autograd's through ``ObjectField.query`` (tests/perf_checks).
     """
 
     @staticmethod
     def forward(ctx, xyz, obj: ObjectField, tips, weight, cfg: OptimConfig):
-        vals, grads = obj.values_and_gradients(xyz, (SDF, PART), gradient=ctx.needs_input_grad[0])  # (2, G, V)
+        need = ctx.needs_input_grad[0]
         g, k = xyz.shape[1], tips.shape[1]
-        at = vals.index_select(2, tips.reshape(-1)).view(2, g, 5, k)    # sdf and d_part at the tip sets
+        flat = tips.reshape(-1)
+        sdf, sdf_grad = obj.values_and_gradients(xyz, (SDF,), gradient=need)      # (1, G, V), (1, 3, G, V)
+        at_sdf = sdf[0].index_select(1, flat).view(g, 5, k)                       # sdf at the tip sets
         part = cfg.mode == "finger_part"
-        # Strong pull to the named part, weak pull to any surface (a finger on the
-        # wrong part still counts for a little contact).
-        d = cfg.lambda_part * at[1] + cfg.lambda_rest * at[0].abs() if part else at[0].abs()
+        part_grad = None
+        if part:
+            at_part, part_grad = obj.values_and_gradients(xyz.index_select(2, flat), (PART,), gradient=need)
+            # Strong pull to the named part, weak pull to any surface (a finger on the
+            # wrong part still counts for a little contact).
+            d = cfg.lambda_part * at_part[0].view(g, 5, k) + cfg.lambda_rest * at_sdf.abs()
+        else:
+            d = at_sdf.abs()
         tip_dist, pick = d.min(dim=-1)                                   # (G, 5), closest tip vertex
-        depth = (-vals[0]).clamp_min(0.0)                                # (G, V)
-        ctx.save_for_backward(grads, depth, tips, pick, at[0].gather(-1, pick.unsqueeze(-1)).squeeze(-1).sign(),
-                              weight)
-        ctx.part, ctx.lambdas = part, (cfg.lambda_part, cfg.lambda_rest)
+        depth = (-sdf[0]).clamp_min(0.0)                                 # (G, V)
+        sign = at_sdf.gather(-1, pick.unsqueeze(-1)).squeeze(-1).sign()
+        ctx.save_for_backward(sdf_grad, part_grad, depth, tips, pick, sign, weight)
+        ctx.lambdas = (cfg.lambda_part, cfg.lambda_rest)
         return (tip_dist * weight).sum(1), depth.square().sum(1), depth.amax(1)
 
     @staticmethod
     @torch.autograd.function.once_differentiable
     def backward(ctx, g_contact, g_penetration, _g_depth):
-        grads, depth, tips, pick, sign, weight = ctx.saved_tensors
-        g_vals = torch.zeros(2, *depth.shape, dtype=depth.dtype, device=depth.device)
-        g_vals[0] = depth * (-2.0 * g_penetration.unsqueeze(1))
+        sdf_grad, part_grad, depth, tips, pick, sign, weight = ctx.saved_tensors
         g_tip = weight * g_contact.unsqueeze(1)                           # (G, 5)
         vertex = tips.expand(depth.shape[0], -1, -1).gather(-1, pick.unsqueeze(-1)).squeeze(-1)  # (G, 5)
         lambda_part, lambda_rest = ctx.lambdas
-        if ctx.part:
-            g_vals[1].scatter_add_(1, vertex, lambda_part * g_tip)
-            g_vals[0].scatter_add_(1, vertex, lambda_rest * sign * g_tip)
-        else:
-            g_vals[0].scatter_add_(1, vertex, sign * g_tip)
-        return (g_vals.unsqueeze(1) * grads).sum(0), None, None, None, None
+        g_sdf = depth * (-2.0 * g_penetration.unsqueeze(1))              # (G, V)
+        g_sdf.scatter_add_(1, vertex, (lambda_rest if part_grad is not None else 1.0) * sign * g_tip)
+        out = g_sdf.unsqueeze(0) * sdf_grad[0]                           # (3, G, V)
+        if part_grad is not None:
+            # the part channel's gradient at each finger's picked tip row of the (G, 5 K) lookup
+            row = (torch.arange(5, device=pick.device) * tips.shape[1] + pick).unsqueeze(0).expand(3, -1, -1)
+            at = part_grad[0].gather(2, row)                             # (3, G, 5)
+            out.scatter_add_(2, vertex.unsqueeze(0).expand(3, -1, -1), lambda_part * g_tip.unsqueeze(0) * at)
+        return out, None, None, None, None
 
 
 def total_energy(terms: dict[str, torch.Tensor], cfg: OptimConfig) -> torch.Tensor:
