@@ -165,7 +165,7 @@ class _SurfaceTerms(torch.autograd.Function):
         depth = (-sdf[0]).clamp_min(0.0)                                 # (G, V)
         sign = at_sdf.gather(-1, pick.unsqueeze(-1)).squeeze(-1).sign()
         ctx.save_for_backward(sdf_grad, part_grad, depth, tips, pick, sign, weight)
-        ctx.lambdas = (cfg.lambda_part, cfg.lambda_rest)
+        ctx.pulls = (cfg.lambda_part, cfg.lambda_rest if part else 1.0)  # weights of d_part and |sdf| in d
         return (tip_dist * weight).sum(1), depth.square().sum(1), depth.amax(1)
 
     @staticmethod
@@ -174,15 +174,15 @@ class _SurfaceTerms(torch.autograd.Function):
         sdf_grad, part_grad, depth, tips, pick, sign, weight = ctx.saved_tensors
         g_tip = weight * g_contact.unsqueeze(1)                           # (G, 5)
         vertex = tips.expand(depth.shape[0], -1, -1).gather(-1, pick.unsqueeze(-1)).squeeze(-1)  # (G, 5)
-        lambda_part, lambda_rest = ctx.lambdas
+        part_pull, sdf_pull = ctx.pulls
         g_sdf = depth * (-2.0 * g_penetration.unsqueeze(1))              # (G, V)
-        g_sdf.scatter_add_(1, vertex, (lambda_rest if part_grad is not None else 1.0) * sign * g_tip)
+        g_sdf.scatter_add_(1, vertex, sdf_pull * sign * g_tip)
         out = g_sdf.unsqueeze(0) * sdf_grad[0]                           # (3, G, V)
         if part_grad is not None:
             # the part channel's gradient at each finger's picked tip row of the (G, 5 K) lookup
             row = (torch.arange(5, device=pick.device) * tips.shape[1] + pick).unsqueeze(0).expand(3, -1, -1)
             at = part_grad[0].gather(2, row)                             # (3, G, 5)
-            out.scatter_add_(2, vertex.unsqueeze(0).expand(3, -1, -1), lambda_part * g_tip.unsqueeze(0) * at)
+            out.scatter_add_(2, vertex.unsqueeze(0).expand(3, -1, -1), part_pull * g_tip.unsqueeze(0) * at)
         return out, None, None, None, None
 
 

@@ -1,12 +1,12 @@
 """The build key's code digest covers the code a shard is made with, and nothing that only runs the build."""
 from __future__ import annotations
 
-from t2g_core.data import object_shard
-from t2g_core.data.object_shard import _code_tokens, _defining_file, shard_code_files
+from t2g_core.data import code_digest
+from t2g_core.data.code_digest import _code_tokens, _defining_file, shard_code_files
 
 
 def _names() -> set[str]:
-    return {f.relative_to(object_shard._ROOT).as_posix() for f in shard_code_files()}
+    return {f.relative_to(code_digest._ROOT).as_posix() for f in shard_code_files()}
 
 
 def test_the_digest_reads_every_module_a_shard_depends_on():

@@ -1,6 +1,9 @@
 """``run_nodes``: how a spin that ends by shutdown, by a signal mid-wait or by a real error exits (in-process rclpy)."""
 from __future__ import annotations
 
+import signal
+import time
+
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -46,9 +49,6 @@ def test_an_rcl_error_on_a_live_context_propagates(monkeypatch, made):
 
 
 def test_sigusr1_prints_every_threads_stack_and_the_node_goes_on(ros, tmp_path):
-    import signal
-    import time
-
     g = ros.Graph(tmp_path)
     try:
         g.start("task", ros.module_cmd("t2g_ros.task_node", "-p", "backend:=offline"))
