@@ -15,12 +15,14 @@ from typing import Any, Callable, Iterator, Mapping, Protocol
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
-from sensor_msgs.msg import PointCloud2
+from geometry_msgs.msg import PoseArray
+from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import Header, String
 
 from msg_adapters.grasp_markers import grasp_markers_cdr
 from msg_adapters.grasp_msgs import diagnostic_array, error_result, grasp_result, joint_state, pose_array, result_json
 from msg_adapters.gripper_msgs import gripper_markers_cdr, gripper_pose_array
+from msg_adapters.marker_cdr import delete_all_cdr
 from msg_adapters.point_cloud2 import xyz_from_cloud
 from t2g_core.errors import InputError
 from t2g_core.geometry.sampling import subsample_points
@@ -82,6 +84,12 @@ class RequestOptions:
                              palm_offset=self.gripper_palm_offset,
                              min_part_confidence=self.gripper_min_part_confidence)
 
+    def validated(self) -> "RequestOptions":
+        """These options, once the settings that depend on each other are known to fit together
+        (InputError saying why otherwise: e.g. a gripper palm behind its fingertips)."""
+        _ = self.gripper
+        return self
+
     @property
     def pipeline_settings(self) -> dict[str, Any]:
         """``synthesize`` keywords: the preset, the settings that override it and the gripper."""
@@ -97,31 +105,37 @@ class RequestOptions:
 
 @dataclass(frozen=True)
 class Output:
-    """A published output: topic (relative), message type, latched or a reliable stream, and how it is
-    made from a good request's grasps (None: made for every request, good or bad)."""
+    """A published output: topic (relative), message type, latched or a reliable stream, how it is
+    made from a good request's grasps (None: made for every request, good or bad) and what it says
+    when there are none (a failed request, zero grasps), so that no latched output keeps an
+    earlier request's grasps."""
 
     topic: str
     msgtype: str
     latched: bool
     build: Callable[[GraspSet, Header, RequestOptions], Any] | None = None
+    empty: Callable[[Header], Any] | None = None
 
 
 def _joints(grasps: GraspSet, header: Header, options: RequestOptions) -> Any:
-    return joint_state(grasps, header, prefix=options.joint_name_prefix) if len(grasps) else None
+    return joint_state(grasps, header, prefix=options.joint_name_prefix) if len(grasps) else JointState(header=header)
 
 
 RESULT, STATUS = "grasps/result", "grasps/status"
 #: In publishing order: the result first (what clients wait for), the status last.
 OUTPUTS: tuple[Output, ...] = (
     Output(RESULT, "std_msgs/msg/String", True),
-    Output("grasps/joint_states", "sensor_msgs/msg/JointState", True, _joints),
-    Output("grasps/poses", "geometry_msgs/msg/PoseArray", True, lambda g, h, o: pose_array(g, h)),
+    Output("grasps/joint_states", "sensor_msgs/msg/JointState", True, _joints,
+           lambda h: JointState(header=h)),
+    Output("grasps/poses", "geometry_msgs/msg/PoseArray", True, lambda g, h, o: pose_array(g, h),
+           lambda h: PoseArray(header=h)),
     # CDR bytes: publishers and bags take them as they are (see grasp_markers).
     Output("grasps/markers", "visualization_msgs/msg/MarkerArray", True,
-           lambda g, h, o: grasp_markers_cdr(g, h, color_by=o.marker_color_by)),
-    Output("grasps/gripper_poses", "geometry_msgs/msg/PoseArray", True, lambda g, h, o: gripper_pose_array(g, h)),
+           lambda g, h, o: grasp_markers_cdr(g, h, color_by=o.marker_color_by), lambda h: delete_all_cdr(h, "grasps")),
+    Output("grasps/gripper_poses", "geometry_msgs/msg/PoseArray", True, lambda g, h, o: gripper_pose_array(g, h),
+           lambda h: PoseArray(header=h)),
     Output("grasps/gripper_markers", "visualization_msgs/msg/MarkerArray", True,
-           lambda g, h, o: gripper_markers_cdr(g, h, o.gripper)),
+           lambda g, h, o: gripper_markers_cdr(g, h, o.gripper), lambda h: delete_all_cdr(h, "gripper")),
     Output(STATUS, "diagnostic_msgs/msg/DiagnosticArray", False),
 )
 
@@ -146,7 +160,7 @@ class GraspReply:
     result: dict[str, Any]
     level: str  # of the status: "OK", "WARN" or "ERROR"
     summary: str  # the status message
-    grasps: GraspSet | None = None  # None: a failed request, which publishes the result and status only
+    grasps: GraspSet | None = None  # None: a failed request, whose grasp outputs say "none"
     options: RequestOptions | None = None
 
     @property
@@ -161,13 +175,13 @@ class GraspReply:
 
     def outputs(self, latency_s: float, name: str, **extra: Any) -> Iterator[tuple[str, Any]]:
         """(topic, message or CDR bytes) pairs in the order of :data:`OUTPUTS`, each made when it is
-        asked for; the status as :meth:`status` makes it. Outputs with nothing to say (no joint
-        states for zero grasps) are left out."""
+        asked for; the status as :meth:`status` makes it. A failed request's grasp outputs are
+        their ``empty`` messages (with the request's header), so none keeps an earlier answer."""
         yield RESULT, String(data=result_json(self.result))
-        if self.grasps is not None:
-            for o in OUTPUTS:
-                if o.build is not None and (msg := o.build(self.grasps, self.header, self.options)) is not None:
-                    yield o.topic, msg
+        for o in OUTPUTS:
+            if o.build is not None:
+                yield o.topic, (o.empty(self.header) if self.grasps is None else
+                                o.build(self.grasps, self.header, self.options))
         yield STATUS, self.status(latency_s, name, **extra)
 
 
@@ -192,15 +206,16 @@ def output_header(header: Header, default_frame_id: str) -> Header:
     return header if header.frame_id.strip() else Header(stamp=header.stamp, frame_id=default_frame_id)
 
 
-def no_cloud_error(topic: str, options: RequestOptions, latest_age_s: float | None) -> str:
-    """The error of a prompt that found no cloud in time (``latest_age_s``: None when none came yet)."""
+def no_cloud_error(topic: str, options: RequestOptions, latest_age_s: float | None, hint: str = "") -> str:
+    """The error of a prompt that found no cloud in time on ``topic`` (its resolved name;
+    ``latest_age_s``: None when none came yet; ``hint``: a likely cause, e.g. a QoS mismatch)."""
     age = "" if latest_age_s is None else f" (the latest is {latest_age_s:.1f} s old)"
     return (f"no point cloud received on {topic} within {options.max_cloud_age_s:g} s before "
-            f"or {options.cloud_wait_timeout_s:g} s after the prompt{age}")
+            f"or {options.cloud_wait_timeout_s:g} s after the prompt{age}" + (f": {hint}" if hint else ""))
 
 
 def failure(request_id: str, prompt: str, header: Header, error: str, level: str = "ERROR") -> GraspReply:
-    """The ``ok: false`` reply: the result with ``error`` and a status of ``level``, nothing else."""
+    """The ``ok: false`` reply: the result with ``error``, empty grasp outputs and a status of ``level``."""
     result = error_result(request_id=request_id, prompt=prompt, frame_id=header.frame_id, stamp=header.stamp,
                           error=error)
     return GraspReply(request_id, header, result, level, error)

@@ -66,7 +66,7 @@ def run_bag(bag: str | Path, out: str | Path, pipeline: Synthesizer, *, cloud_to
     if unknown:
         raise InputError(f"unknown settings {unknown}; known: {', '.join(sorted(names))}")
     options = replace(REPLAY_OPTIONS, **params.checked(
-        params.GRASP_PARAMS, {k: v for k, v in settings.items() if v is not None}))
+        params.GRASP_PARAMS, {k: v for k, v in settings.items() if v is not None})).validated()
     bag, out = Path(bag), Path(out)
     if not bag.exists():
         raise InputError(f"no bag at {bag}")

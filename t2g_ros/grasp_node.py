@@ -20,7 +20,8 @@ child while the previous one's markers are still being written (a client
 that asks again as soon as it has a result does not wait for them). Every
 request, good or bad, gets exactly one result with its ``request_id``
 (``<node name>-<n>``) and one status, whose ``max_callback_delay_ms`` is the
-worst executor delay since the previous status.
+worst executor delay since the previous status; a failed one clears the
+latched grasp outputs (``GraspReply.outputs``).
 """
 from __future__ import annotations
 
@@ -33,6 +34,7 @@ from typing import Any
 
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import QoSCompatibility, qos_check_compatible
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Header, String
 
@@ -64,7 +66,7 @@ class GraspNode(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(NODE_NAME, **kwargs)
-        params.declare(self, PARAMS)
+        params.declare(self, PARAMS, params.grasp_joint_check)
         p = params.values(self, PARAMS)
         # In a child process: inference in this one would hold the GIL and delay every callback.
         self.pipeline = Text2GraspProcess(ProcessSpec(
@@ -81,15 +83,17 @@ class GraspNode(Node):
         self.clouds: LatestSlot[PointCloud2] = LatestSlot()
         self.pubs = {o.topic: self.create_publisher(message_class(o.msgtype), o.topic, qos.output_qos(o.latched))
                      for o in OUTPUTS}
-        self.create_subscription(PointCloud2, "object_cloud", self.clouds.put, qos.CLOUD[p["cloud_qos"]])
-        self.create_subscription(String, "grasp_prompt", self._on_prompt, qos.RELIABLE)
+        self._cloud_sub = self.create_subscription(PointCloud2, "object_cloud", self.clouds.put,
+                                                   qos.CLOUD[p["cloud_qos"]])
+        prompts = self.create_subscription(String, "grasp_prompt", self._on_prompt, qos.RELIABLE)
         self.add_post_set_parameters_callback(self._on_params_set)
         self._outbox: queue.SimpleQueue[tuple[GraspRequest, GraspReply] | None] = queue.SimpleQueue()
         self._publisher = threading.Thread(target=self._send, name="t2g-grasp-publisher", daemon=True)
         self._publisher.start()
         self._worker = threading.Thread(target=self._work, name="t2g-grasp-worker", daemon=True)
         self._worker.start()
-        self.get_logger().info("ready: waiting for clouds on object_cloud and prompts on grasp_prompt")
+        self.get_logger().info(f"ready: waiting for clouds on {self._cloud_sub.topic_name} and prompts on "
+                               f"{prompts.topic_name}")
 
     # --- executor callbacks: quick, never wait for inference -----------------------------
     def _on_prompt(self, msg: String) -> None:
@@ -149,7 +153,8 @@ class GraspNode(Node):
             _, received = self.clouds.latest()
             age = None if received == float("-inf") else time.monotonic() - received
             self._outbox.put((req, failure(req.request_id, req.prompt, self._fallback_header(),
-                                           no_cloud_error("object_cloud", opts, age))))
+                                           no_cloud_error(self._cloud_sub.topic_name, opts, age,
+                                                          self._qos_hint()))))
             return
         header = self._header(cloud)
         try:
@@ -174,6 +179,20 @@ class GraspNode(Node):
         log_at(self.get_logger(), reply.level, f"{req.request_id}: {done}")
 
     # --- helpers --------------------------------------------------------------------------
+    def _qos_hint(self) -> str:
+        """What to change when a publisher on the cloud topic now offers a QoS this node's
+        subscription cannot match (its clouds never arrive); empty when none does."""
+        topic = self._cloud_sub.topic_name
+        mine = self._cloud_sub.qos_profile
+        checks = (qos_check_compatible(info.qos_profile, mine) for info in self.get_publishers_info_by_topic(topic))
+        why = [reason.removeprefix("ERROR: ").strip(" ;") for level, reason in checks
+               if level == QoSCompatibility.ERROR]
+        if not why:
+            return ""
+        return (f"{len(why)} publisher(s) on {topic} offer a QoS this node cannot match ({why[0]}); "
+                f"set cloud_qos to match them (now {self.get_parameter('cloud_qos').value}; sensor_data "
+                f"takes best-effort cameras)")
+
     def _log_restart(self) -> None:
         """Log when the inference process was started again (the previous one died)."""
         pid = self.pipeline.pid

@@ -91,8 +91,15 @@ class ParamSpec:
         return f"  {self.name} ({kind}, default {self.default!r}{limits}{ro}): {self.description}"
 
 
-def declare(node: Node, specs: Sequence[ParamSpec]) -> None:
+#: A test of several parameters together: their values by name -> a reason to refuse them, or None.
+JointCheck = Callable[[Mapping[str, Value]], Union[str, None]]
+
+
+def declare(node: Node, specs: Sequence[ParamSpec], joint: JointCheck | None = None) -> None:
     """Install the checking callback, then declare every parameter (start-up overrides applied).
+
+    joint: a test of the values together (e.g. a gripper whose palm lies behind its fingertips),
+    run on every change with the values the node would then have.
 
     :raises rclpy.exceptions.ParameterException: a value given at start is refused.
     """
@@ -102,6 +109,14 @@ def declare(node: Node, specs: Sequence[ParamSpec]) -> None:
         for p in params:
             spec = by_name.get(p.name)
             why = spec.reason(p.value) if spec is not None else None
+            if why:
+                return SetParametersResult(successful=False, reason=why)
+        if joint is not None:
+            # at start the parameters are being declared: those not yet declared have their defaults
+            after = {s.name: node.get_parameter(s.name).value if node.has_parameter(s.name) else s.default
+                     for s in specs}
+            after.update({p.name: p.value for p in params if p.name in by_name})
+            why = joint(after)
             if why:
                 return SetParametersResult(successful=False, reason=why)
         return SetParametersResult(successful=True)
@@ -142,6 +157,16 @@ def checked(specs: Sequence[ParamSpec], values: Mapping[str, Any]) -> dict[str, 
 
 def _frame_id(value: Any) -> str | None:
     return None if value.strip() else "default_frame_id must not be empty"
+
+
+def grasp_joint_check(values: Mapping[str, Value]) -> str | None:
+    """Why the grasp node's parameters ``values`` cannot serve a request together (the gripper
+    they describe is impossible), or None."""
+    try:
+        RequestOptions.from_values(values).validated()
+    except InputError as exc:
+        return str(exc)
+    return None
 
 
 GRASP_NODE_NAME = "t2g_grasp_node"

@@ -17,7 +17,7 @@ from importlib.metadata import entry_points
 from t2g_core.errors import InputError
 
 # Modules of this package that are helpers, not subcommands.
-_NOT_COMMANDS = {"output", "__main__"}
+_NOT_COMMANDS = {"arg_types", "output", "__main__"}
 
 
 def core_commands() -> list[str]:

@@ -6,14 +6,15 @@ from pathlib import Path
 
 import numpy as np
 
+from t2g_core.cli.arg_types import int_at_least, seed
 from t2g_core.cli.output import write_json
 
 
 def register(sub) -> None:
     p = sub.add_parser("demo", help="grasp the handle of the embedded demo mug; writes pictures and prints where")
     p.add_argument("--prompt", default=None, help="another prompt for the demo mug (default: its handle)")
-    p.add_argument("--num", type=int, default=20)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--num", type=int_at_least(1), default=20)
+    p.add_argument("--seed", type=seed, default=0)
     p.add_argument("--out", default="out/demo")
     p.add_argument("--checkpoints", help="model folder (default: the shipped models)")
     p.add_argument("--json", help="write the result JSON here too ('-' = stdout)")

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from t2g_core.cli.arg_types import int_at_least, seed
 from t2g_core.cli.output import write_json
 
 MESH_SAMPLES = 4096
@@ -21,7 +22,7 @@ def add_input_args(p: argparse.ArgumentParser) -> None:
                    "every result is in metres")
     p.add_argument("--prompt", required=True, help='e.g. "grasp the handle of the mug"')
     p.add_argument("--category", help="object category when the prompt does not name it")
-    p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--seed", type=seed, default=None, help="random seed, >= 0 (default: a new random one)")
     p.add_argument("--out", default="out", help="folder for pictures and files (default: out)")
     p.add_argument("--json", help="write the result as JSON here ('-' = stdout)")
     p.add_argument("--checkpoints", help="model folder (default: the shipped models)")
@@ -35,15 +36,24 @@ def add_input_args(p: argparse.ArgumentParser) -> None:
 
 def load_input(args) -> np.ndarray:
     """(N, 3) points in metres from --mesh (surface samples) or --points, in the file's frame scaled
-    from ``--units``."""
+    from ``--units``; first an InputError when ``--out`` is a file, before any work is done."""
+    from t2g_core.errors import InputError
     from t2g_core.geometry.mesh_io import load_mesh, load_points
     from t2g_core.geometry.sampling import sample_surface
+    from t2g_core.geometry.validate import UnitError, check_points
 
+    if Path(args.out).exists() and not Path(args.out).is_dir():
+        raise InputError(f"--out {args.out} is a file; give a folder for the results")
     if args.mesh:
         points = sample_surface(load_mesh(args.mesh), MESH_SAMPLES, seed=0 if args.seed is None else args.seed).points
     else:
         points = load_points(args.points)
-    return points if args.units == "m" else np.asarray(points, dtype=np.float64) * UNITS[args.units]
+    points = points if args.units == "m" else np.asarray(points, dtype=np.float64) * UNITS[args.units]
+    try:
+        check_points(points)  # before the models load: a unit error is the usual first mistake
+    except UnitError as exc:
+        raise InputError(f"{exc} (here: --units {exc.unit})") from None
+    return points
 
 
 def load_pipeline(args):
@@ -56,10 +66,10 @@ def load_pipeline(args):
 def register(sub) -> None:
     p = sub.add_parser("synthesize", help="grasps for a mesh or point cloud and a prompt naming the part")
     add_input_args(p)
-    p.add_argument("--num", type=int, default=20, help="number of grasps (default 20)")
+    p.add_argument("--num", type=int_at_least(1), default=20, help="number of grasps (default 20)")
     p.add_argument("--guidance", type=float, default=None,
                    help="classifier-free guidance scale of the diffusion, 1 = none (default: the checkpoint's)")
-    p.add_argument("--top", type=int, default=4, help="grasps drawn in the picture and the GLB")
+    p.add_argument("--top", type=int_at_least(1), default=4, help="grasps drawn in the picture and the GLB")
     p.add_argument("--gripper", action="store_true",
                    help="also draw each grasp's parallel-jaw gripper grasp in the picture and the GLB")
     p.add_argument("--gripper-max-width", type=float, default=None, metavar="M",
@@ -108,15 +118,23 @@ def run_segment(args) -> int:
     seg = load_pipeline(args).segment(points, args.prompt, category=args.category, seed=args.seed)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    np.save(out / "mask.npy", seg.mask)
+    # one entry per row of the input (False where a row is NaN or infinite); a mesh's input is
+    # its surface samples, written beside the mask
+    mask = np.zeros(len(points), dtype=bool)
+    mask[np.isfinite(points).all(axis=1)] = seg.mask
+    np.save(out / "mask.npy", mask)
+    files = {"mask_file": str(out / "mask.npy")}
+    if args.mesh:
+        np.save(out / "points.npy", np.asarray(points, dtype=np.float64))
+        files["points_file"] = str(out / "points.npy")
     colours = np.where(seg.mask[:, None], np.array(palette.HIGHLIGHT), np.array(palette.OBJECT))
     png = render_meshes([], out / "segment.png", points=[(seg.points, colours)],
                         title=f"{args.prompt!r}: {seg.part} in red ({int(seg.mask.sum())} of {len(seg.mask)} points)")
     result = {"prompt": seg.prompt, "part": seg.part, "category": seg.category, "num_points": int(len(seg.mask)),
               "num_on_part": int(seg.mask.sum()), "fraction_on_part": float(seg.mask.mean()),
-              "mask_file": str(out / "mask.npy"), "picture": str(png)}
+              **files, "picture": str(png)}
     write_json(result, args.json)
     if args.json != "-":
         print(f"{result['num_on_part']} of {result['num_points']} points on the {seg.part}; wrote {png} and "
-              f"{out / 'mask.npy'}")
+              + " and ".join(v for k, v in files.items()))
     return 0

@@ -129,6 +129,8 @@ def load_mesh(path: str | Path) -> PartMesh:
     """Read a triangle mesh with its part labels (see the module docstring for where labels come from)."""
     path = Path(path)
     suffix = path.suffix.lower()
+    if path.is_dir():
+        raise InputError(f"{path}: a folder; give a mesh file ({', '.join(MESH_SUFFIXES)})")
     if suffix not in MESH_SUFFIXES:
         raise InputError(f"{path}: unsupported mesh format {suffix!r}; use one of {', '.join(MESH_SUFFIXES)}")
     if not path.is_file():
@@ -235,9 +237,12 @@ def save_mesh(mesh: PartMesh, path: str | Path) -> Path:
 
 
 def load_points(path: str | Path) -> np.ndarray:
-    """(N, 3) float64 points from a ``.npy`` (N,3) array or a ``.ply`` (cloud, or a mesh's vertices)."""
+    """(N, 3) float64 points from a ``.npy`` (N,3) array or a point-cloud ``.ply`` (a PLY with faces is
+    a mesh, whose vertices are no sample of its surface: InputError pointing to ``load_mesh``)."""
     path = Path(path)
     suffix = path.suffix.lower()
+    if path.is_dir():
+        raise InputError(f"{path}: a folder; give a point file (.npy (N,3) or .ply)")
     if suffix not in POINT_SUFFIXES:
         raise InputError(f"{path}: unsupported point format {suffix!r}; use .npy (N,3) or .ply")
     if not path.is_file():
@@ -254,7 +259,13 @@ def load_points(path: str | Path) -> np.ndarray:
             raise InputError(f"{path}: cannot read PLY ({type(exc).__name__}: {exc})") from exc
         if isinstance(loaded, trimesh.Scene):
             loaded = loaded.to_geometry() if hasattr(loaded, "to_geometry") else loaded.dump(concatenate=True)
+        faces = getattr(loaded, "faces", None)
+        if faces is not None and len(faces):
+            raise InputError(f"{path}: a triangle mesh ({len(faces):,} faces), not a point cloud: its vertices do "
+                             f"not cover its surface; load it as a mesh (--mesh), which samples the surface")
         pts = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))))
+    if pts.ndim == 2 and pts.shape[0] == 3 and pts.shape[1] > 3 and np.issubdtype(pts.dtype, np.number):
+        raise InputError(f"{path}: a (3, {pts.shape[1]}) array: it looks transposed; save points.T, one row per point")
     if pts.ndim != 2 or pts.shape[1] != 3 or not np.issubdtype(pts.dtype, np.number):
         raise InputError(f"{path}: expected an (N, 3) numeric array of points in metres, got {pts.shape} {pts.dtype}")
     return np.asarray(pts, dtype=np.float64)

@@ -3,7 +3,8 @@
 Scale rules (metres): an object must span at least ``min_extent_m`` (5 mm) in
 each of its three principal directions (else it is a point, a line or a
 plane) and at most ``max_extent_m`` (2 m) along its longest; larger extents
-that would fit after dividing by 1000 or 100 are reported as millimetres or centimetres.
+that would fit after dividing by 100 or 1000 are reported as centimetres or millimetres
+(``UnitError``), the unit that makes the object nearer a hand-held size first.
 """
 from __future__ import annotations
 
@@ -14,6 +15,16 @@ from t2g_core.errors import InputError
 from t2g_core.geometry.part_mesh import PartMesh
 
 MIN_EXTENT_M = 0.005
+TYPICAL_EXTENT_M = 0.15  # a hand-held object's longest extent: the likelier unit lands nearer it
+_UNITS = ((100.0, "centimetres", "cm"), (1000.0, "millimetres", "mm"))
+
+
+class UnitError(InputError):
+    """A cloud or mesh too large for metres that fits in ``unit`` ("cm" or "mm"), the likelier one."""
+
+    def __init__(self, message: str, unit: str) -> None:
+        super().__init__(message)
+        self.unit = unit
 
 
 def principal_extents(points: np.ndarray) -> np.ndarray:
@@ -28,10 +39,13 @@ def principal_extents(points: np.ndarray) -> np.ndarray:
 def _check_scale(points: np.ndarray, what: str, min_extent_m: float, max_extent_m: float) -> None:
     ext = principal_extents(points)
     if ext[0] > max_extent_m:
-        for factor, unit in ((1000.0, "millimetres"), (100.0, "centimetres")):
-            if 4 * min_extent_m <= ext[0] / factor <= max_extent_m:
-                raise InputError(f"{what} spans {ext[0]:.4g} units: looks like {unit}: divide by {factor:g} "
-                                 f"to get metres")
+        fits = sorted((u for u in _UNITS if 4 * min_extent_m <= ext[0] / u[0] <= max_extent_m),
+                      key=lambda u: abs(np.log(ext[0] / u[0] / TYPICAL_EXTENT_M)))
+        if fits:
+            (factor, unit, short), *other = fits
+            also = f"; if it is in {other[0][1]}, divide by {other[0][0]:g}" if other else ""
+            raise UnitError(f"{what} spans {ext[0]:.4g} units: looks like {unit} (a {ext[0] / factor * 100:.3g} cm "
+                            f"object): divide by {factor:g} to get metres{also}", short)
         raise InputError(f"{what} spans {ext[0]:.3g} m, too large for a hand-held object (at most {max_extent_m:g} m); "
                          "crop it to the object (remove table, walls and background) and give coordinates in metres")
     if ext[0] < min_extent_m:

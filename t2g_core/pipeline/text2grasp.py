@@ -112,6 +112,18 @@ class PipelineConfig:
                        optim=preset_optim(p, self.optim))
 
 
+MAX_SEED = 2**63  # torch generators take seeds below it; numpy's any non-negative one
+
+
+def check_seed(seed: object) -> int | None:
+    """``seed`` as an int in [0, 2**63), or None (a random draw); InputError for anything else."""
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < MAX_SEED:
+        raise InputError(f"seed must be an integer from 0 to 2**63 - 1, or None for a random one; got {seed!r}")
+    return int(seed)
+
+
 class Text2Grasp:
     """The loaded models and hand; reusable and thread-safe (calls run one at a time)."""
 
@@ -178,6 +190,7 @@ class Text2Grasp:
         """
         if not isinstance(num_grasps, (int, np.integer)) or not 1 <= int(num_grasps) <= 1024:
             raise InputError(f"num_grasps must be an integer from 1 to 1024, got {num_grasps!r}")
+        seed = check_seed(seed)
         config = self.config if preset is None else self.config.for_preset(preset)
         candidates = config.candidates_per_grasp if candidates_per_grasp is None else candidates_per_grasp
         if not isinstance(candidates, (int, np.integer)) or not 1 <= int(candidates) <= 8:
@@ -206,6 +219,7 @@ class Text2Grasp:
         """TextSegNet on its own: the probability that each input point lies on the named part
         (``canonical_prompt`` as in ``synthesize``)."""
         pts = check_points(points, max_points=self.config.max_input_points)
+        seed = check_seed(seed)
         with self._lock, _intra_op_threads(self.config.num_threads):
             category, part, _ = self._parse(prompt, category)
             words = self._network_prompt(prompt, category, part, canonical_prompt)
@@ -226,20 +240,19 @@ class Text2Grasp:
         words = self._network_prompt(prompt, category, part, canonical)
         clock.lap("parse")
 
-        rng_seed = None if seed is None else int(seed)
         optimising = optim.mode != "none" and optim.iterations > 0
         made = num * candidates if optimising else num
-        sub = pts[subsample_points(pts, min(self.config.field_points, len(pts)), seed=rng_seed)]
+        sub = pts[subsample_points(pts, min(self.config.field_points, len(pts)), seed=seed)]
         # The segmenter and the object field do not depend on the sampled grasps: they run on a
         # second thread while the diffusion samples (torch and cKDTree release the GIL), unless
         # parallel_stages is off.
         side_timings: dict[str, float] = {}
-        side = self._side.submit(self._part_field, sub, words, category, part, parts, rng_seed, side_timings) \
-            if self._side is not None else _done(self._part_field(sub, words, category, part, parts, rng_seed,
+        side = self._side.submit(self._part_field, sub, words, category, part, parts, seed, side_timings) \
+            if self._side is not None else _done(self._part_field(sub, words, category, part, parts, seed,
                                                                    side_timings))
         clock.restart()  # submitting is not a stage
         try:
-            vec = generate_grasps(self.generator, self.text_encoder, pts, words, made, seed=rng_seed,
+            vec = generate_grasps(self.generator, self.text_encoder, pts, words, made, seed=seed,
                                   steps=sampling[0], eta=sampling[1], guidance=sampling[2], hand=self.hand)
             g = {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(vec).items()}
             clock.lap("diffusion")

@@ -46,14 +46,14 @@ def render_grasps(gs: GraspSet, out_path: str | Path, *, top: int = 4, cell: int
     cells = [Scene(points=cloud, title="object parts")]
     for r in range(n):
         sc = gs.scores
-        title = (f"#{r + 1}: on {sc['contact_part'][r]}, pen {float(sc['penetration_cm'][r]):.2f} cm"
-                 if "contact_part" in sc and "penetration_cm" in sc else f"#{r + 1}")
+        title = (f"#{r}: on {sc['contact_part'][r]}, pen {float(sc['penetration_cm'][r]):.2f} cm"
+                 if "contact_part" in sc and "penetration_cm" in sc else f"#{r}")
         meshes = [(gs.vertices[r], gs.faces, colours[r])]
         if gripper and gs.gripper is not None:
             meshes += _grippers(gs, r)
             grip = gs.gripper
             jaws = f"jaws {100 * float(grip.widths[r]):.1f} cm" if grip.valid[r] else f"jaws: {grip.status[r]}"
-            title = f"#{r + 1}: hand on {sc['contact_part'][r]}, {jaws}" if "contact_part" in sc else f"#{r + 1}: {jaws}"
+            title = f"#{r}: hand on {sc['contact_part'][r]}, {jaws}" if "contact_part" in sc else f"#{r}: {jaws}"
         cells.append(Scene(meshes=meshes, points=cloud, title=title))
     legend = ", ".join(f"{name} = {palette.colour_name(i)}" for i, name in enumerate(gs.point_part_names))
     title = f"{gs.prompt!r} -> {gs.part} of the {gs.category or 'object'}   ({legend})"
@@ -64,14 +64,15 @@ def render_grasps(gs: GraspSet, out_path: str | Path, *, top: int = 4, cell: int
 
 def export_grasps_glb(gs: GraspSet, out_path: str | Path, *, top: int = 4, gripper: bool = False) -> Path:
     """GLB with the object cloud and the ``top`` hands (rank colours), in the input frame; with
-    ``gripper`` also their valid gripper grasps (nodes ``gripper_<rank>``)."""
+    ``gripper`` also their valid gripper grasps; nodes ``grasp_<rank>`` and ``gripper_<rank>``, the
+    result JSON's ranks (from 0)."""
     n = max(1, min(top, len(gs)))
     colours = palette.rank_colours(max(n, 2))
     meshes = [(gs.vertices[r], gs.faces, colours[r]) for r in range(n)]
-    names = [f"grasp_{r + 1}" for r in range(n)]
+    names = [f"grasp_{r}" for r in range(n)]
     if gripper:
         for r in range(n):
             extra = _grippers(gs, r)
             meshes += extra
-            names += [f"gripper_{r + 1}"] * len(extra)
+            names += [f"gripper_{r}"] * len(extra)
     return export_glb(meshes, out_path, points=_cloud(gs) or None, names=names)

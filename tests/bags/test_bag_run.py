@@ -54,3 +54,10 @@ def test_refuses_an_existing_output(tmp_path, demo_script, pipe):
     (tmp_path / "out").mkdir()
     with pytest.raises(InputError, match="exists"):
         run_bag(bag, tmp_path / "out", pipe, **FAST)
+
+
+def test_refuses_an_impossible_gripper_before_replaying(tmp_path, demo_script, pipe):
+    bag = demo_script.write_demo_bag(tmp_path / "in")
+    with pytest.raises(InputError, match="palm_offset"):
+        run_bag(bag, tmp_path / "out", pipe, gripper_finger_depth=0.04, **FAST)  # shorter than the palm offset
+    assert not (tmp_path / "out").exists()

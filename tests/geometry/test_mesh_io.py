@@ -116,9 +116,19 @@ def test_load_points_npy_and_ply(tmp_path):
     np.testing.assert_allclose(load_points(tmp_path / "p.npy"), pts)
     (tmp_path / "p.ply").write_bytes(trimesh.PointCloud(pts).export(file_type="ply"))
     np.testing.assert_allclose(load_points(tmp_path / "p.ply"), pts, atol=1e-6)
-    box = trimesh.creation.box((0.1, 0.1, 0.1))
-    box.export(tmp_path / "m.ply")
-    assert load_points(tmp_path / "m.ply").shape == (8, 3)
+
+
+def test_load_points_refuses_a_mesh_a_folder_and_a_transposed_array(tmp_path):
+    trimesh.creation.box((0.1, 0.1, 0.1)).export(tmp_path / "m.ply")  # 8 corners: no sample of its surface
+    with pytest.raises(InputError, match=r"a triangle mesh \(12 faces\), not a point cloud.*--mesh"):
+        load_points(tmp_path / "m.ply")
+    with pytest.raises(InputError, match="a folder"):
+        load_points(tmp_path)
+    with pytest.raises(InputError, match="a folder"):
+        load_mesh(tmp_path)
+    np.save(tmp_path / "t.npy", np.zeros((3, 500)))
+    with pytest.raises(InputError, match=r"looks transposed; save points.T"):
+        load_points(tmp_path / "t.npy")
 
 
 @pytest.mark.parametrize("name,content,match", [

@@ -38,8 +38,8 @@ def test_nan_rows_dropped_when_enough_remain():
     (np.ones((500, 3)) * 0.2, "within 0.00 mm"),
     (np.outer(np.linspace(0, 0.1, 500), [1, 2, 3]), "collinear"),
     (np.c_[cloud()[:, :2], np.zeros(500)], "planar"),
-    (cloud() * 1000, "millimetres: divide by 1000"),
-    (cloud() * 100, "centimetres: divide by 100"),
+    (cloud() * 1000, r"looks like millimetres \(a \d+(\.\d)? cm object\): divide by 1000 to get metres"),
+    (cloud() * 100, r"looks like centimetres \(a \d+(\.\d)? cm object\): divide by 100 to get metres"),
     (cloud() * 1e5, "too large for a hand-held object"),
 ])
 def test_cloud_errors(pts, match):

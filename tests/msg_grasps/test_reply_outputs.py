@@ -1,8 +1,12 @@
 """A reply publishes the result first, its grasp outputs in OUTPUTS order as they are made, the status last."""
 import inspect
 import json
+from dataclasses import replace
+
+from visualization_msgs.msg import Marker, MarkerArray
 
 from msg_adapters.grasp_request import OUTPUTS, RESULT, STATUS, GraspReply, RequestOptions, failure
+from msg_adapters.cdr import from_cdr
 from msg_adapters.grasp_msgs import grasp_result
 
 
@@ -19,6 +23,24 @@ def test_a_good_reply_yields_result_outputs_status_in_order(grasps, header):
     assert [order.index(t) for t in [RESULT] + rest] == sorted(order.index(t) for t in [RESULT] + rest)
 
 
-def test_a_failed_reply_yields_the_result_and_the_status_only(header):
+def test_a_failed_reply_clears_every_latched_grasp_output(header):
     reply = failure("r2", "grasp the handle", header, "no cloud")
-    assert [t for t, _ in reply.outputs(0.1, "grasp_node")] == [RESULT, STATUS]
+    out = dict(reply.outputs(0.1, "grasp_node"))
+    assert list(out) == [o.topic for o in OUTPUTS]  # no latched output keeps an earlier request's grasps
+    assert json.loads(out[RESULT].data)["ok"] is False
+    for topic in ("grasps/joint_states", "grasps/poses", "grasps/gripper_poses"):
+        msg = out[topic]
+        assert msg.header == header and not getattr(msg, "name", None) and not getattr(msg, "poses", None)
+    for topic, ns in (("grasps/markers", "grasps"), ("grasps/gripper_markers", "gripper")):
+        (marker,) = from_cdr(out[topic], MarkerArray).markers
+        assert (marker.action, marker.ns, marker.header) == (Marker.DELETEALL, ns, header)
+
+
+def test_zero_grasps_publish_an_empty_joint_state(grasps, header):
+    none = replace(grasps, pose=grasps.pose[:0], betas=grasps.betas[:0], transl=grasps.transl[:0],
+                   fingers=grasps.fingers[:0], vertices=grasps.vertices[:0], joints=grasps.joints[:0],
+                   scores={k: v[:0] for k, v in grasps.scores.items()})
+    result = grasp_result(none, request_id="r3", frame_id=header.frame_id, stamp=header.stamp)
+    out = dict(GraspReply("r3", header, result, "OK", "0 grasps", none, RequestOptions()).outputs(0.1, "node"))
+    assert out["grasps/joint_states"].header == header and not out["grasps/joint_states"].name
+    assert out["grasps/poses"].poses == []

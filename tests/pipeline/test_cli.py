@@ -1,7 +1,9 @@
 """t2g synthesize / segment / demo write what they say."""
 import json
+import re
 
 import numpy as np
+import pytest
 
 from t2g_core.cli import main
 
@@ -62,7 +64,52 @@ def test_segment_from_mesh(tmp_path):
     assert code == 0
     d = json.loads((tmp_path / "s.json").read_text())
     assert d["num_points"] == 4096 and (tmp_path / "s" / "segment.png").exists()
-    assert np.load(tmp_path / "s" / "mask.npy").shape == (4096,)
+    mask, points = np.load(tmp_path / "s" / "mask.npy"), np.load(tmp_path / "s" / "points.npy")
+    assert mask.shape == (4096,) and points.shape == (4096, 3) and d["points_file"].endswith("points.npy")
+
+
+def test_segment_gives_one_mask_entry_per_input_row(tmp_path, mug_cloud):
+    holes = mug_cloud.astype(np.float64).copy()
+    holes[::7] = np.nan  # a depth camera's holes
+    holes[3] = np.inf
+    np.save(tmp_path / "c.npy", holes)
+    args = ["segment", "--points", str(tmp_path / "c.npy"), "--prompt", "grasp the handle of the mug",
+            "--seed", "0", "--out", str(tmp_path / "s")]
+    assert main(args) == 0
+    mask = np.load(tmp_path / "s" / "mask.npy")
+    finite = np.isfinite(holes).all(1)
+    assert mask.shape == (len(holes),) and not mask[~finite].any() and mask[finite].any()
+    np.save(tmp_path / "f.npy", holes[finite])  # the same points without the holes: the same labels
+    assert main(args[:2] + [str(tmp_path / "f.npy")] + args[3:-1] + [str(tmp_path / "f")]) == 0
+    np.testing.assert_array_equal(np.load(tmp_path / "f" / "mask.npy"), mask[finite])
+    assert not (tmp_path / "s" / "points.npy").exists()  # the rows of the user's own file
+
+
+def test_a_cloud_in_centimetres_is_told_from_one_in_millimetres(tmp_path, mug_cloud, capsys):
+    knife = mug_cloud * np.array([0.22 / np.ptp(mug_cloud[:, 0]), 1.0, 1.0])  # stretched to 22 cm long
+    base = ["synthesize", "--prompt", "grasp the handle of the mug", "--out", str(tmp_path / "o")]
+    # 22 units: a 22 cm knife rather than a 2.2 cm one, though both are named; 220 units: mm only
+    for scale, unit, other in ((100.0, "cm", "; if it is in millimetres, divide by 1000"), (1000.0, "mm", "")):
+        np.save(tmp_path / f"{unit}.npy", knife * scale)
+        assert main(base + ["--points", str(tmp_path / f"{unit}.npy")]) == 2
+        err = capsys.readouterr().err
+        assert re.search(rf"\(a 22(\.\d)? cm object\): divide by {scale:g} to get metres{re.escape(other)} "
+                         rf"\(here: --units {unit}\)", err), err
+
+
+def test_bad_numbers_and_outputs_are_refused_before_any_work(tmp_path, mug_cloud, capsys):
+    np.save(tmp_path / "c.npy", mug_cloud)
+    (tmp_path / "taken").write_text("a file")
+    base = ["synthesize", "--points", str(tmp_path / "c.npy"), "--prompt", "grasp the handle of the mug"]
+    for extra, pattern in ((["--seed", "-1"], "--seed: must be at least 0"), (["--top", "0"], "--top: must be at least 1"),
+                           (["--num", "x"], "--num: expected an integer"),
+                           (["--seed", str(2**63)], "--seed: must be below 2\\*\\*63")):
+        with pytest.raises(SystemExit) as exit_info:
+            main(base + extra)
+        assert exit_info.value.code == 2
+        assert re.search(pattern, capsys.readouterr().err)
+    assert main(base + ["--out", str(tmp_path / "taken")]) == 2
+    assert "is a file; give a folder" in capsys.readouterr().err
 
 
 def test_synthesize_takes_a_preset_and_refuses_absent_cuda(tmp_path, mug_cloud, capsys):

@@ -93,3 +93,17 @@ def test_the_same_code_runs_on_cuda(checkpoints, mug_cloud):
     res = gpu.synthesize(mug_cloud, PROMPT, 4, seed=1, opt_iterations=20)
     assert len(res) == 4 and np.isfinite(res.pose).all() and np.isfinite(res.vertices).all()
     assert describe_device("cuda")["name"]
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "7", True, 2**63])
+def test_a_bad_seed_is_an_input_error(pipe, mug_cloud, seed):
+    with pytest.raises(InputError, match="seed must be an integer from 0 to 2\\*\\*63 - 1"):
+        pipe.synthesize(mug_cloud, PROMPT, 2, seed=seed)
+    with pytest.raises(InputError, match="seed must be"):
+        pipe.segment(mug_cloud, PROMPT, seed=seed)
+
+
+def test_a_numpy_integer_seed_is_the_same_seed(pipe, mug_cloud):
+    a = pipe.synthesize(mug_cloud, PROMPT, 2, seed=np.int64(3), opt_mode="none")
+    b = pipe.synthesize(mug_cloud, PROMPT, 2, seed=3, opt_mode="none")
+    np.testing.assert_array_equal(a.pose, b.pose)

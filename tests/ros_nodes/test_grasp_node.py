@@ -22,7 +22,8 @@ import jsonschema
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
-from sensor_msgs.msg import PointField
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import PointCloud2, PointField
 from scipy.spatial.transform import Rotation
 from std_msgs.msg import Header, String
 from visualization_msgs.msg import Marker, MarkerArray
@@ -184,6 +185,23 @@ def _schema_checked(probe, prompt: str, cloud=None) -> dict:
     return result
 
 
+def test_a_failed_request_clears_the_latched_grasps(probe, object_points):
+    """After a good request, a failed one leaves no stale grasps on the latched topics: each gets
+    an empty message with the failed request's header."""
+    assert probe.ask(PROMPT, cloud=_cloud(object_points["mug"]))["ok"] is True
+    topics = ("/grasps/joint_states", "/grasps/poses", "/grasps/gripper_poses", "/grasps/markers",
+              "/grasps/gripper_markers")
+    counts = {t: probe.count(t) for t in topics}
+    cloud = _cloud(object_points["mug"])
+    res = probe.ask("grasp the wheel of the mug", cloud=cloud)
+    assert res["ok"] is False
+    stamp = (cloud.header.stamp.sec, 5)
+    joints, poses, gripper_poses, *markers = (probe.wait_stamped(t, counts[t], stamp) for t in topics)
+    assert not joints.name and not joints.position and not poses.poses and not gripper_poses.poses
+    for raw in markers:
+        assert [m.action for m in from_cdr(raw, MarkerArray).markers] == [Marker.DELETEALL]
+
+
 def test_good_and_failed_results_match_the_schema(probe, object_points):
     res = _schema_checked(probe, PROMPT, _cloud(object_points["mug"], frame_id="camera_depth_optical_frame"))
     assert res["ok"] is True and len(res["grasps"]) == NUM and res["frame_id"] == "camera_depth_optical_frame"
@@ -224,7 +242,8 @@ def test_waits_for_a_fresh_cloud_else_fails(graph, probe, object_points):
     try:
         res = probe.ask(PROMPT)  # the last cloud is older than the prompt: wait 0.3 s, then fail
         assert res["ok"] is False
-        assert res["error"].startswith("no point cloud received on object_cloud within"), res["error"]
+        assert res["error"].startswith("no point cloud received on /object_cloud within"), res["error"]
+        assert "QoS" not in res["error"]  # every publisher on the topic matches
         assert probe.set_params(NODE, {"cloud_wait_timeout_s": 10.0})[0].successful
         n, mark = probe.count("/grasps/result"), graph.mark("node")
         probe.pubs["grasp_prompt"].publish(String(data=PROMPT))
@@ -234,6 +253,26 @@ def test_waits_for_a_fresh_cloud_else_fails(graph, probe, object_points):
         assert res["ok"] is True and res["frame_id"] == "late_cloud", res["error"]
     finally:
         probe.set_params(NODE, TIMING)
+
+
+def test_a_cloud_publisher_of_another_qos_is_named_in_the_error(graph, probe):
+    """A best-effort camera while the node subscribes reliable: the clouds never arrive, and the
+    error says why and what to set."""
+    camera = probe.node.create_publisher(PointCloud2, "/object_cloud", qos_profile_sensor_data)
+    assert all(r.successful for r in probe.set_params(NODE, {"max_cloud_age_s": 0, "cloud_wait_timeout_s": 0.3}))
+    try:
+        _wait_until(lambda: len(probe.node.get_publishers_info_by_topic("/object_cloud")) == 2,
+                    "the probe does not see its second cloud publisher")
+        time.sleep(0.5)  # discovery reaches the node's graph cache too
+        res = probe.ask(PROMPT)
+        assert res["ok"] is False
+        assert re.search(r"1 publisher\(s\) on /object_cloud offer a QoS this node cannot match \(Best effort "
+                         r"publisher and reliable subscription\); set cloud_qos to match them \(now reliable",
+                         res["error"]), res["error"]
+    finally:
+        probe.node.destroy_publisher(camera)
+        probe.set_params(NODE, {"max_cloud_age_s": TIMING["max_cloud_age_s"],
+                                "cloud_wait_timeout_s": TIMING["cloud_wait_timeout_s"]})
 
 
 def test_a_newer_prompt_supersedes_a_pending_one(graph, probe, object_points):
@@ -296,6 +335,8 @@ REFUSED = [  # (name, value, reason pattern)
     ("default_frame_id", "  ", r"must not be empty"),
     ("hand", "mano", r"read-only"),
     ("seed", "seven", r"(?i)type"),
+    # fine alone, impossible with the default palm offset (0.045 m): the palm past the fingertips
+    ("gripper_finger_depth", 0.02, r"palm_offset .* must lie between 0 and finger_depth"),
 ]
 
 
@@ -348,8 +389,7 @@ def test_gripper_topics_follow_the_cloud_and_the_ranking(ros, probe, object_poin
 
 
 def test_the_gripper_parameters_reach_the_gripper_grasps(probe, object_points):
-    """A gripper that opens no wider than its 5 mm grasp margin takes nothing; an impossible gripper
-    gets an error result naming the setting to change, and the node serves on."""
+    """A gripper that opens no wider than its 5 mm grasp margin takes nothing, and the node serves on."""
     assert all(r.successful for r in probe.set_params(NODE, {"gripper_max_width": 0.005}))
     try:
         res = probe.ask(PROMPT, cloud=_cloud(object_points["mug"]))
@@ -357,12 +397,8 @@ def test_the_gripper_parameters_reach_the_gripper_grasps(probe, object_points):
         assert res["gripper"]["max_width"] == pytest.approx(0.005)  # the result says which gripper
         statuses = {g["gripper"]["status"] for g in res["grasps"]}
         assert not any(g["gripper"]["valid"] for g in res["grasps"]) and "too_wide" in statuses, statuses
-        assert all(r.successful for r in probe.set_params(NODE, {"gripper_max_width": 0.08,
-                                                                 "gripper_finger_depth": 0.02}))
-        bad = probe.ask(PROMPT + " (impossible gripper)", cloud=_cloud(object_points["mug"]))
-        assert bad["ok"] is False and "palm_offset" in bad["error"], bad["error"]
     finally:
-        probe.set_params(NODE, {"gripper_max_width": 0.08, "gripper_finger_depth": 0.054})
+        probe.set_params(NODE, {"gripper_max_width": 0.08})
     assert probe.ask(PROMPT + " (after)", cloud=_cloud(object_points["mug"]))["ok"] is True
 
 

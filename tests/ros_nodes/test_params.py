@@ -99,3 +99,36 @@ def test_a_bad_start_value_is_refused(context_for, override):
     node = context_for("-p", override)
     with pytest.raises(ParameterException):
         params.declare(node, SPECS)
+
+
+def _no_more_than_count(values):
+    return None if values["age_s"] <= values["count"] else "age_s must not exceed count"
+
+
+def test_a_joint_check_sees_the_values_the_node_would_have(context_for):
+    node = context_for("-p", "count:=3")
+    params.declare(node, SPECS, _no_more_than_count)
+    refused = node.set_parameters([Parameter("age_s", value=4.0)])[0]  # 4 > the start value 3
+    assert not refused.successful and refused.reason == "age_s must not exceed count"
+    assert params.values(node, SPECS)["age_s"] == 1.5  # nothing changed
+    # both together are fine, though either alone would not be
+    assert node.set_parameters_atomically([Parameter("count", value=8), Parameter("age_s", value=6.0)]).successful
+    assert not node.set_parameters([Parameter("count", value=5)])[0].successful  # 6 > 5
+
+
+def test_a_joint_check_refuses_bad_start_values(context_for):
+    node = context_for("-p", "age_s:=9.0")  # above the default count 5
+    with pytest.raises(ParameterException):
+        params.declare(node, SPECS, _no_more_than_count)
+
+
+def test_the_grasp_node_refuses_an_impossible_gripper(context_for):
+    node = context_for()
+    params.declare(node, params.GRASP_PARAMS, params.grasp_joint_check)
+    # fingers shorter than the default palm offset (0.045 m): the palm would sit past the fingertips
+    refused = node.set_parameters([Parameter("gripper_finger_depth", value=0.04)])[0]
+    assert not refused.successful and "palm_offset" in refused.reason and "finger_depth" in refused.reason
+    assert node.set_parameters_atomically([Parameter("gripper_finger_depth", value=0.04),
+                                           Parameter("gripper_palm_offset", value=0.03)]).successful
+    with pytest.raises(ParameterException):
+        params.declare(context_for("-p", "gripper_palm_offset:=0.2"), params.GRASP_PARAMS, params.grasp_joint_check)

@@ -46,6 +46,7 @@ def test_glb_has_a_gripper_node_per_valid_grasp(tmp_path):
     out = export_grasps_glb(_grasps(valid=True), tmp_path / "g.glb", top=2, gripper=True)
     scene = trimesh.load(out, force="scene")
     names = set(scene.geometry)
-    assert "gripper_1" in names and "gripper_2" not in names and {"grasp_1", "grasp_2"} <= names
+    # named by the JSON's ranks (from 0)
+    assert "gripper_0" in names and "gripper_1" not in names and {"grasp_0", "grasp_1"} <= names
     verts, faces = gripper_mesh(np.eye(4), 0.045)
-    assert len(scene.geometry["gripper_1"].vertices) == len(verts) and faces.shape == (36, 3)
+    assert len(scene.geometry["gripper_0"].vertices) == len(verts) and faces.shape == (36, 3)
