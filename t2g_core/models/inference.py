@@ -17,7 +17,7 @@ from scipy.spatial import cKDTree
 from t2g_core.geometry.views import resample_indices, rotate_grasps, translate_grasps
 from t2g_core.domain.schema import SLICES
 from t2g_core.errors import InputError
-from t2g_core.models.canonical import canonical_rotation
+from t2g_core.models.canonical import canonical_rotation, principal_axes
 from t2g_core.models.diffusion import sampler
 from t2g_core.models.diffusion.model import NULL_PROMPT
 from t2g_core.models.grasp_codec import binarize_fingers
@@ -102,7 +102,9 @@ def generate_grasps(
     if canonical:
         if hand is None:
             raise ValueError("this model samples in the canonical frame: pass the hand model (hand=...)")
-        to_canon = canonical_rotation(pts[0].double().cpu().numpy())
+        # the frame of every given point, not of the subsample: a subsample's noise can turn a
+        # frame whose first two variances are close (a mug about as wide as it is tall)
+        to_canon = canonical_rotation(check_cloud(points) - centroid)
         turn = torch.as_tensor(to_canon.T, dtype=pts.dtype, device=device)
         pts = pts @ turn
         nrm = None if nrm is None else nrm @ turn
@@ -127,13 +129,17 @@ def generate_grasps(
 
 @torch.no_grad()
 def segment_parts(
-    model, text_encoder: TextEncoder, points, prompts: Sequence[str], *, normals=None, seed: int | None = None
+    model, text_encoder: TextEncoder, points, prompts: Sequence[str], *, normals=None, seed: int | None = None,
+    frame_points=None,
 ) -> np.ndarray:
     """Probabilities (P, N) that each input point lies on the part each of the P ``prompts`` names.
 
     The network labels a subsample of the cloud (the same one for every
     prompt), all prompts in one batched call; every input point takes the
-    value of its nearest subsampled point.
+    value of its nearest subsampled point. A model with ``canonical_frame`` sees the
+    subsample in the frame of all the given points, or of ``frame_points`` (M, 3) m, the
+    larger cloud ``points`` were drawn from, when given: a subsample's own frame turns with
+    its noise where the shape's first two variances are close.
     """
     if not prompts:
         raise InputError("give at least one prompt to segment")
@@ -144,15 +150,22 @@ def segment_parts(
         p, num_points=model.cfg.condition.num_points, normals=normals, seed=seed, device=device
     )
     k = len(prompts)
+    frame = {}  # the canonical frame, for a model that has one
+    if getattr(model.cfg, "canonical_frame", False):
+        whole = p if frame_points is None else check_cloud(frame_points, "frame_points")
+        axes = principal_axes(torch.as_tensor(whole - whole.mean(0), dtype=pts.dtype, device=device)[None])
+        frame["axes"] = axes.expand(k, -1, -1)
     logits = model(pts.expand(k, -1, -1), text_encoder.encode(list(prompts)).to(device),
-                   normals=None if nrm is None else nrm.expand(k, -1, -1))
+                   normals=None if nrm is None else nrm.expand(k, -1, -1), **frame)
     prob = logits.softmax(-1)[..., 1].double().cpu().numpy()  # (P, n)
     _, nearest = cKDTree(p[idx]).query(p)
     return prob[:, nearest]
 
 
 def segment_part(
-    model, text_encoder: TextEncoder, points, prompt: str, *, normals=None, seed: int | None = None
+    model, text_encoder: TextEncoder, points, prompt: str, *, normals=None, seed: int | None = None,
+    frame_points=None,
 ) -> np.ndarray:
     """Probability (N,) that each input point lies on the part ``prompt`` names (``segment_parts``)."""
-    return segment_parts(model, text_encoder, points, [prompt], normals=normals, seed=seed)[0]
+    return segment_parts(model, text_encoder, points, [prompt], normals=normals, seed=seed,
+                         frame_points=frame_points)[0]

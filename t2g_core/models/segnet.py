@@ -54,10 +54,15 @@ class TextSegNet(nn.Module):
         self.text_query = nn.Linear(cfg.condition.text_dim, w)
         self.bias = nn.Parameter(torch.zeros(1))
 
-    def forward(self, points: torch.Tensor, text: TextBatch, *, normals: torch.Tensor | None = None) -> torch.Tensor:
-        """points: (B, N, 3) m, centred; one prompt per cloud -> logits (B, N, 2) (elsewhere, named part)."""
+    def forward(self, points: torch.Tensor, text: TextBatch, *, normals: torch.Tensor | None = None,
+                axes: torch.Tensor | None = None) -> torch.Tensor:
+        """points: (B, N, 3) m, centred; one prompt per cloud -> logits (B, N, 2) (elsewhere, named part).
+
+        axes: (B, 3, 3) canonical frames to use instead of ``principal_axes(points)`` (e.g. those of
+        the whole cloud the points were drawn from: steadier than a subsample's).
+        """
         if self.cfg.canonical_frame:
-            axes = principal_axes(points)
+            axes = principal_axes(points) if axes is None else axes
             if self.training and self.cfg.axis_flips:
                 signs = torch.randint(0, 2, (axes.shape[0], 1, 3), device=axes.device).to(axes.dtype) * 2 - 1
                 axes = axes * signs

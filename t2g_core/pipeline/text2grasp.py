@@ -247,8 +247,8 @@ class Text2Grasp:
         # second thread while the diffusion samples (torch and cKDTree release the GIL), unless
         # parallel_stages is off.
         side_timings: dict[str, float] = {}
-        side = self._side.submit(self._part_field, sub, words, category, part, parts, seed, side_timings) \
-            if self._side is not None else _done(self._part_field(sub, words, category, part, parts, seed,
+        side = self._side.submit(self._part_field, sub, pts, words, category, part, parts, seed, side_timings) \
+            if self._side is not None else _done(self._part_field(sub, pts, words, category, part, parts, seed,
                                                                    side_timings))
         clock.restart()  # submitting is not a stage
         try:
@@ -285,12 +285,12 @@ class Text2Grasp:
             points=sub, point_labels=labels, point_part_names=part_names, gripper=gripper,
         )
 
-    def _part_field(self, sub, prompt, category, part, parts, seed, timings: dict[str, float]):
-        """Labels, part names and the named part's probability of ``sub`` (``_segment``) and the object
-        field of the named part."""
+    def _part_field(self, sub, pts, prompt, category, part, parts, seed, timings: dict[str, float]):
+        """Labels, part names and the named part's probability of ``sub`` (``_segment``; in the frame
+        of the whole cloud ``pts``) and the object field of the named part."""
         with _intra_op_threads(self.config.num_threads):  # the setting is per thread
             clock = _Clock(timings)
-            labels, part_names, prob = self._segment(sub, prompt, category, part, parts, seed)
+            labels, part_names, prob = self._segment(sub, pts, prompt, category, part, parts, seed)
             clock.lap("segment")
             field = build_object_field(sub, labels == part_names.index(part), device=self.device,
                                        point_radius=self.config.field_point_radius)
@@ -350,9 +350,10 @@ class Text2Grasp:
             return cat, parsed.part, parts
         return None, parsed.part, (parsed.part,)
 
-    def _segment(self, sub, prompt, category, part, parts, seed) -> tuple[np.ndarray, tuple[str, ...], np.ndarray]:
+    def _segment(self, sub, pts, prompt, category, part, parts, seed) -> tuple[np.ndarray, tuple[str, ...], np.ndarray]:
         """Labels (n,) of the subsampled cloud (index into part_names), the part names and the
-        probability (n,) that each point lies on the named part, from TextSegNet.
+        probability (n,) that each point lies on the named part, from TextSegNet (which sees
+        ``sub`` in the canonical frame of the whole cloud ``pts``).
 
         Known category: each point takes the part whose prompt the segmenter rates
         highest. When that leaves the named part fewer than ``min_part_points``
@@ -362,7 +363,7 @@ class Text2Grasp:
         few points there is an InputError (the object may not have that part).
         """
         if category is None:
-            prob = segment_part(self.segnet, self.text_encoder, sub, prompt, seed=seed)
+            prob = segment_part(self.segnet, self.text_encoder, sub, prompt, seed=seed, frame_points=pts)
             labels = (prob < 0.5).astype(np.int64)  # 0: the named part, 1: the rest
             names = (part, "rest")
             if int((labels == 0).sum()) < self.config.min_part_points:
@@ -371,7 +372,8 @@ class Text2Grasp:
                                  f"object and the prompt")
             return labels, names, prob
         probs = segment_parts(self.segnet, self.text_encoder, sub,
-                              [prompt if p == part else template_prompt(category, p) for p in parts], seed=seed)
+                              [prompt if p == part else template_prompt(category, p) for p in parts], seed=seed,
+                              frame_points=pts)
         labels = probs.argmax(0).astype(np.int64)
         target = parts.index(part)
         if int((labels == target).sum()) < self.config.min_part_points:

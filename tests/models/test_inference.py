@@ -88,3 +88,36 @@ def test_bad_clouds_and_mismatched_encoders_are_input_errors(encoder, cloud, tin
     model.cfg.condition.text_dim = 512
     with pytest.raises(InputError, match="text encoder"):
         generate_grasps(model, encoder, cloud, PROMPT, 2)
+
+
+def _spy_axes(model):
+    """Record the ``axes`` the segmenter's forward is given (the model itself runs unchanged)."""
+    seen, forward = [], model.forward
+
+    def spy(*args, axes=None, **kwargs):
+        seen.append(axes)
+        return forward(*args, axes=axes, **kwargs)
+
+    model.forward = spy
+    return seen
+
+
+def test_the_segmenter_sees_every_subsample_in_the_frame_of_the_whole_cloud(encoder, tiny_model):
+    from t2g_core.models.canonical import principal_axes
+    from t2g_core.models.inference import segment_parts
+
+    model = tiny_model("segnet").eval()
+    assert model.cfg.canonical_frame
+    big = np.random.default_rng(1).normal(size=(5000, 3)) * np.array([0.05, 0.048, 0.02])  # two close variances
+    seen = _spy_axes(model)
+    for seed in range(3):  # 64-point subsamples: each its own frame, were it computed from them
+        segment_parts(model, encoder, big, [PROMPT, "Grasp the body of the mug"], seed=seed)
+    whole = principal_axes(torch.as_tensor(big - big.mean(0), dtype=torch.float32)[None])[0]
+    for axes in seen:
+        assert axes.shape == (2, 3, 3)
+        torch.testing.assert_close(axes[0], whole)
+        torch.testing.assert_close(axes[1], whole)
+    # a subsample the caller drew, in the frame of the cloud it came from
+    seen.clear()
+    segment_part(model, encoder, big[:300], PROMPT, seed=0, frame_points=big)
+    torch.testing.assert_close(seen[0][0], whole)

@@ -183,3 +183,22 @@ def test_a_larger_field_radius_keeps_the_hand_clearer_of_the_points(pipe, mug_cl
     assert clearance(0.006) > clearance(0.0) + 0.001
     with pytest.raises(InputError, match="field_point_radius"):
         PipelineConfig(field_point_radius=-0.001)
+
+
+def test_a_mug_as_wide_as_it_is_tall_is_grasped_by_its_handle_for_every_seed(pipe):
+    """A mug of primitives whose two largest extents are close (8 cm body + handle, 9 cm tall), as
+    a 20,000-point scan: the canonical frame of a 2,048-point subsample turned with the seed (a
+    quarter of the seeds put every grasp on the body); the frame of the whole cloud does not."""
+    import trimesh
+
+    body = trimesh.creation.cylinder(radius=0.04, height=0.09, sections=64)
+    handle = trimesh.creation.torus(major_radius=0.025, minor_radius=0.006, major_sections=48, minor_sections=16)
+    handle.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0]))
+    handle.apply_translation([0.055, 0, 0])
+    points, _ = trimesh.sample.sample_surface(trimesh.util.concatenate([body, handle]), 20000, seed=1)
+    on_handle = []
+    for seed in range(4):
+        res = pipe.synthesize(points, "grasp the handle of the mug", 6, seed=seed)
+        wrists = res.joints[:, 0]
+        on_handle.append(float(np.mean(wrists[:, 0] > 0.0)))  # the handle is on +x
+    assert min(on_handle) >= 0.5, on_handle
