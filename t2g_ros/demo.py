@@ -72,7 +72,7 @@ def _picture(cloud: np.ndarray, soups: list[np.ndarray], out: Path, title: str,
         faces = np.arange(len(soup)).reshape(-1, 3)
         boxes = (grippers or {}).get(r, [])
         cells.append(Scene(meshes=[(soup, faces, colours[r]), *boxes], points=pts,
-                           title=f"grasps/markers #{r + 1}" + (" + gripper" if boxes else "")))
+                           title=f"grasps/markers #{r}" + (" + gripper" if boxes else "")))
     return render_grid([cells], out, cell_size=(320, 320), title=title)
 
 
@@ -186,7 +186,7 @@ def _report(out: Path, cloud, got, latency_s: float) -> int:
           f"grasps/joint_states ({len(got['grasps/joint_states'].name)} joints), "
           f"grasps/poses ({len(got['grasps/poses'].poses)} poses), grasps/markers ({len(soups)} hands)")
     print(f"part {result['part']!r} of the {result['category']}: {on_part:.0f} % of the grasps touch it most")
-    valid = [g["rank"] + 1 for g in result["grasps"] if g.get("gripper", {}).get("valid")]
+    valid = [g["rank"] for g in result["grasps"] if g.get("gripper", {}).get("valid")]
     if "grasps/gripper_poses" in got:
         print(f"grasps/gripper_poses: {len(got['grasps/gripper_poses'].poses)} gripper grasps (hand ranks {valid}), "
               f"grasps/gripper_markers ({len(grippers)} grippers); pose: x closing, z approach")
