@@ -36,14 +36,17 @@ def add_input_args(p: argparse.ArgumentParser) -> None:
 
 def load_input(args) -> np.ndarray:
     """(N, 3) points in metres from --mesh (surface samples) or --points, in the file's frame scaled
-    from ``--units``; first an InputError when ``--out`` is a file, before any work is done."""
+    from ``--units``; first an InputError when ``--out`` is a file or the prompt is no usable text,
+    before any work is done (the models take seconds to load)."""
     from t2g_core.errors import InputError
     from t2g_core.geometry.mesh_io import load_mesh, load_points
     from t2g_core.geometry.sampling import sample_surface
     from t2g_core.geometry.validate import UnitError, check_points
+    from t2g_core.text import check_text
 
     if Path(args.out).exists() and not Path(args.out).is_dir():
         raise InputError(f"--out {args.out} is a file; give a folder for the results")
+    check_text(args.prompt)
     if args.mesh:
         points = sample_surface(load_mesh(args.mesh), MESH_SAMPLES, seed=0 if args.seed is None else args.seed).points
     else:

@@ -110,6 +110,8 @@ def test_bad_numbers_and_outputs_are_refused_before_any_work(tmp_path, mug_cloud
         assert re.search(pattern, capsys.readouterr().err)
     assert main(base + ["--out", str(tmp_path / "taken")]) == 2
     assert "is a file; give a folder" in capsys.readouterr().err
+    assert main(["segment", "--points", str(tmp_path / "c.npy"), "--prompt", "  ", "--out", str(tmp_path / "s")]) == 2
+    assert "prompt" in capsys.readouterr().err and not (tmp_path / "s").exists()
 
 
 def test_synthesize_takes_a_preset_and_refuses_absent_cuda(tmp_path, mug_cloud, capsys):
