@@ -160,8 +160,11 @@ class GraspReply:
     result: dict[str, Any]
     level: str  # of the status: "OK", "WARN" or "ERROR"
     summary: str  # the status message
-    grasps: GraspSet | None = None  # None: a failed request, whose grasp outputs say "none"
+    grasps: GraspSet | None = None  # None: a request without grasps (failed, or superseded)
     options: RequestOptions | None = None
+    # without grasps: publish the grasp outputs' empty messages (a failed request), or nothing
+    # on them (a superseded one, which never ran: the last answer's grasps stay up)
+    clears: bool = True
 
     @property
     def ok(self) -> bool:
@@ -176,12 +179,16 @@ class GraspReply:
     def outputs(self, latency_s: float, name: str, **extra: Any) -> Iterator[tuple[str, Any]]:
         """(topic, message or CDR bytes) pairs in the order of :data:`OUTPUTS`, each made when it is
         asked for; the status as :meth:`status` makes it. A failed request's grasp outputs are
-        their ``empty`` messages (with the request's header), so none keeps an earlier answer."""
+        their ``empty`` messages (with the request's header), so none keeps an earlier answer; a
+        reply that does not ``clears`` leaves them out."""
         yield RESULT, String(data=result_json(self.result))
         for o in OUTPUTS:
-            if o.build is not None:
-                yield o.topic, (o.empty(self.header) if self.grasps is None else
-                                o.build(self.grasps, self.header, self.options))
+            if o.build is None:
+                continue
+            if self.grasps is not None:
+                yield o.topic, o.build(self.grasps, self.header, self.options)
+            elif self.clears:
+                yield o.topic, o.empty(self.header)
         yield STATUS, self.status(latency_s, name, **extra)
 
 
@@ -214,11 +221,13 @@ def no_cloud_error(topic: str, options: RequestOptions, latest_age_s: float | No
             f"or {options.cloud_wait_timeout_s:g} s after the prompt{age}" + (f": {hint}" if hint else ""))
 
 
-def failure(request_id: str, prompt: str, header: Header, error: str, level: str = "ERROR") -> GraspReply:
-    """The ``ok: false`` reply: the result with ``error``, empty grasp outputs and a status of ``level``."""
+def failure(request_id: str, prompt: str, header: Header, error: str, level: str = "ERROR",
+            clears: bool = True) -> GraspReply:
+    """The ``ok: false`` reply: the result with ``error``, empty grasp outputs (none with ``clears``
+    False) and a status of ``level``."""
     result = error_result(request_id=request_id, prompt=prompt, frame_id=header.frame_id, stamp=header.stamp,
                           error=error)
-    return GraspReply(request_id, header, result, level, error)
+    return GraspReply(request_id, header, result, level, error, clears=clears)
 
 
 def serve(pipeline: Synthesizer, cloud: PointCloud2, prompt: str, request_id: str,

@@ -21,7 +21,8 @@ that asks again as soon as it has a result does not wait for them). Every
 request, good or bad, gets exactly one result with its ``request_id``
 (``<node name>-<n>``) and one status, whose ``max_callback_delay_ms`` is the
 worst executor delay since the previous status; a failed one clears the
-latched grasp outputs (``GraspReply.outputs``).
+latched grasp outputs (``GraspReply.outputs``), a superseded one leaves the
+last answer's grasps up.
 """
 from __future__ import annotations
 
@@ -108,7 +109,8 @@ class GraspNode(Node):
 
     def _supersede(self, dropped: list[GraspRequest]) -> None:
         for old in dropped:
-            self._outbox.put((old, failure(old.request_id, old.prompt, self._fallback_header(), SUPERSEDED, "WARN")))
+            self._outbox.put((old, failure(old.request_id, old.prompt, self._fallback_header(), SUPERSEDED, "WARN",
+                                           clears=False)))
 
     # --- worker thread --------------------------------------------------------------------
     def _work(self) -> None:

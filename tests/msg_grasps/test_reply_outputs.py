@@ -36,6 +36,11 @@ def test_a_failed_reply_clears_every_latched_grasp_output(header):
         assert (marker.action, marker.ns, marker.header) == (Marker.DELETEALL, ns, header)
 
 
+def test_a_superseded_reply_leaves_the_grasp_outputs_alone(header):
+    reply = failure("r4", "grasp the handle", header, "superseded by a newer prompt", "WARN", clears=False)
+    assert [t for t, _ in reply.outputs(0.1, "grasp_node")] == [RESULT, STATUS]
+
+
 def test_zero_grasps_publish_an_empty_joint_state(grasps, header):
     none = replace(grasps, pose=grasps.pose[:0], betas=grasps.betas[:0], transl=grasps.transl[:0],
                    fingers=grasps.fingers[:0], vertices=grasps.vertices[:0], joints=grasps.joints[:0],

@@ -281,6 +281,7 @@ def test_a_newer_prompt_supersedes_a_pending_one(graph, probe, object_points):
                                                             "queue_size": 1}))
     try:
         n, mark = probe.count("/grasps/result"), graph.mark("node")
+        poses = probe.count("/grasps/poses")
         probe.pubs["grasp_prompt"].publish(String(data=f"{PROMPT} #0"))
         _taken(graph, mark, f"{PROMPT} #0")
         for i in (1, 2):
@@ -289,6 +290,8 @@ def test_a_newer_prompt_supersedes_a_pending_one(graph, probe, object_points):
         superseded = probe.json_at("/grasps/result", n)
         assert superseded["prompt"] == f"{PROMPT} #1" and superseded["ok"] is False
         assert superseded["error"] == "superseded by a newer prompt"
+        probe.status_of(superseded["request_id"])  # its last output: nothing else of it is on the way
+        assert probe.count("/grasps/poses") == poses  # the last answer's grasps stay up
         probe.send_cloud(_cloud(object_points["mug"]))
         # Request ids count prompts. The latched result topic keeps only the newest result, so a
         # subscriber may miss #0's when #2's follows at once; every status arrives (a deeper history).
