@@ -85,10 +85,13 @@ def register(sub) -> None:
 
 def run_synthesize(args) -> int:
     from t2g_core.gripper import GripperConfig
+    from t2g_core.models.diffusion.sampler import check_guidance
     from t2g_core.viz.grasps import export_grasps_glb, render_grasps
 
-    points = load_input(args)
+    if args.guidance is not None:
+        check_guidance(args.guidance)  # before the files and the models load
     gripper = None if args.gripper_max_width is None else GripperConfig(max_width=args.gripper_max_width)
+    points = load_input(args)
     gs = load_pipeline(args).synthesize(points, args.prompt, args.num, seed=args.seed, category=args.category,
                                           guidance=args.guidance, gripper=gripper)
     out = Path(args.out)

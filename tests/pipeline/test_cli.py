@@ -112,6 +112,8 @@ def test_bad_numbers_and_outputs_are_refused_before_any_work(tmp_path, mug_cloud
     assert "is a file; give a folder" in capsys.readouterr().err
     assert main(["segment", "--points", str(tmp_path / "c.npy"), "--prompt", "  ", "--out", str(tmp_path / "s")]) == 2
     assert "prompt" in capsys.readouterr().err and not (tmp_path / "s").exists()
+    assert main(base + ["--guidance", "200", "--out", str(tmp_path / "g")]) == 2
+    assert "guidance must be a number from 0 to 100" in capsys.readouterr().err and not (tmp_path / "g").exists()
 
 
 def test_synthesize_takes_a_preset_and_refuses_absent_cuda(tmp_path, mug_cloud, capsys):
