@@ -113,12 +113,12 @@ class Output:
     topic: str
     msgtype: str
     latched: bool
-    build: Callable[[GraspSet, Header, RequestOptions], Any] | None = None
+    build: Callable[[GraspSet, Header, RequestOptions], Any] | None = None  # None from it: nothing to say
     empty: Callable[[Header], Any] | None = None
 
 
 def _joints(grasps: GraspSet, header: Header, options: RequestOptions) -> Any:
-    return joint_state(grasps, header, prefix=options.joint_name_prefix) if len(grasps) else JointState(header=header)
+    return joint_state(grasps, header, prefix=options.joint_name_prefix) if len(grasps) else None
 
 
 RESULT, STATUS = "grasps/result", "grasps/status"
@@ -178,16 +178,18 @@ class GraspReply:
 
     def outputs(self, latency_s: float, name: str, **extra: Any) -> Iterator[tuple[str, Any]]:
         """(topic, message or CDR bytes) pairs in the order of :data:`OUTPUTS`, each made when it is
-        asked for; the status as :meth:`status` makes it. A failed request's grasp outputs are
-        their ``empty`` messages (with the request's header), so none keeps an earlier answer; a
-        reply that does not ``clears`` leaves them out."""
+        asked for; the status as :meth:`status` makes it. A grasp output with nothing to say (no
+        joint states for zero grasps; every one of a failed request) is its ``empty`` message (with
+        the request's header), so none keeps an earlier answer; a failed reply that does not
+        ``clears`` leaves them out."""
         yield RESULT, String(data=result_json(self.result))
         for o in OUTPUTS:
             if o.build is None:
                 continue
-            if self.grasps is not None:
-                yield o.topic, o.build(self.grasps, self.header, self.options)
-            elif self.clears:
+            msg = None if self.grasps is None else o.build(self.grasps, self.header, self.options)
+            if msg is not None:
+                yield o.topic, msg
+            elif self.grasps is not None or self.clears:
                 yield o.topic, o.empty(self.header)
         yield STATUS, self.status(latency_s, name, **extra)
 

@@ -23,7 +23,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from msg_adapters.cdr import from_cdr
 from msg_adapters.grasp_msgs import pose_msg
-from msg_adapters.marker_cdr import CdrWriter, marker_stamp, write_marker
+from msg_adapters.marker_cdr import CdrWriter, marker_stamp, write_delete_all, write_marker
 from t2g_core.grasp_set import GraspSet
 from t2g_core.gripper import GripperConfig, GripperGrasps
 from t2g_core.gripper.shape import gripper_parts
@@ -58,8 +58,7 @@ def gripper_markers_cdr(grasps: GraspSet, header: Header, config: GripperConfig 
     _, quats = grip.positions_quaternions()
     w = CdrWriter()
     w.pack("I", 1 + 3 * len(ranks))
-    write_marker(w, stamp, ns="gripper", marker_id=0, marker_type=Marker.ARROW, action=Marker.DELETEALL,
-                 scale=(0.0, 0.0, 0.0), color=(0.0, 0.0, 0.0, 0.0))
+    write_delete_all(w, stamp, "gripper")
     for r in ranks:
         pose = grip.poses[r]
         for k, (centre, size) in enumerate(gripper_parts(float(grip.widths[r]), config)):

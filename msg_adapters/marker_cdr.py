@@ -13,7 +13,8 @@ from typing import Any
 import numpy as np
 from visualization_msgs.msg import Marker
 
-__all__ = ["IDENTITY_POSE", "MARKER_FIELDS", "CdrWriter", "delete_all_cdr", "marker_stamp", "write_marker"]
+__all__ = ["IDENTITY_POSE", "MARKER_FIELDS", "CdrWriter", "delete_all_cdr", "marker_stamp", "write_delete_all",
+           "write_marker"]
 
 #: The fields of visualization_msgs/Marker the writer emits, in CDR order.
 MARKER_FIELDS = (
@@ -95,11 +96,16 @@ def marker_stamp(header: Any) -> tuple[int, int, str]:
     return int(header.stamp.sec), int(header.stamp.nanosec), str(header.frame_id)
 
 
+def write_delete_all(w: CdrWriter, stamp: tuple[int, int, str], ns: str) -> None:
+    """One DELETEALL marker in namespace ``ns``: a display drops what the topic showed before."""
+    write_marker(w, stamp, ns=ns, marker_id=0, marker_type=Marker.ARROW, action=Marker.DELETEALL,
+                 scale=(0.0, 0.0, 0.0), color=(0.0, 0.0, 0.0, 0.0))
+
+
 def delete_all_cdr(header: Any, ns: str) -> bytes:
     """Raw CDR of a MarkerArray holding one DELETEALL marker in namespace ``ns``: it clears what the
     display shows of the topic (an answer with nothing to draw)."""
     w = CdrWriter()
     w.pack("I", 1)
-    write_marker(w, marker_stamp(header), ns=ns, marker_id=0, marker_type=Marker.ARROW,
-                 action=Marker.DELETEALL, scale=(0.0, 0.0, 0.0), color=(0.0, 0.0, 0.0, 0.0))
+    write_delete_all(w, marker_stamp(header), ns)
     return bytes(w.buf)

@@ -24,6 +24,19 @@ from t2g_core.models.grasp_codec import binarize_fingers
 from t2g_core.models.text_encoder import TextEncoder
 
 
+# The canonical frame of a cloud is that of up to this many of its points (a fixed sample of a
+# larger one): steady against subsampling noise, and a bounded cost for a million-point cloud.
+FRAME_POINTS = 20_000
+
+
+def frame_sample(points: np.ndarray) -> np.ndarray:
+    """The points (M, 3) of ``points`` (N, 3) that its canonical frame is computed from: all of
+    them up to ``FRAME_POINTS``, else that many drawn with a fixed seed (the same for any call)."""
+    if len(points) <= FRAME_POINTS:
+        return points
+    return points[np.random.default_rng(0).integers(0, len(points), FRAME_POINTS)]
+
+
 def check_cloud(points, what: str = "points") -> np.ndarray:
     """``points`` as a finite (N, 3) float64 array with N >= 1; InputError otherwise."""
     p = np.asarray(points, dtype=np.float64)
@@ -95,16 +108,17 @@ def generate_grasps(
         raise InputError(f"num must be >= 1, got {num}")
     _check_text_encoder(model, text_encoder)
     device = _model_device(model)
+    p = check_cloud(points)
     pts, nrm, centroid, _ = prepare_cloud(
-        points, num_points=model.cfg.condition.num_points, normals=normals, seed=seed, device=device
+        p, num_points=model.cfg.condition.num_points, normals=normals, seed=seed, device=device
     )
     canonical = getattr(model.cfg, "canonical_frame", False)
     if canonical:
         if hand is None:
             raise ValueError("this model samples in the canonical frame: pass the hand model (hand=...)")
-        # the frame of every given point, not of the subsample: a subsample's noise can turn a
+        # the frame of the given cloud, not of the subsample: a subsample's noise can turn a
         # frame whose first two variances are close (a mug about as wide as it is tall)
-        to_canon = canonical_rotation(check_cloud(points) - centroid)
+        to_canon = canonical_rotation(frame_sample(p) - centroid)
         turn = torch.as_tensor(to_canon.T, dtype=pts.dtype, device=device)
         pts = pts @ turn
         nrm = None if nrm is None else nrm @ turn
@@ -137,8 +151,8 @@ def segment_parts(
     The network labels a subsample of the cloud (the same one for every
     prompt), all prompts in one batched call; every input point takes the
     value of its nearest subsampled point. A model with ``canonical_frame`` sees the
-    subsample in the frame of all the given points, or of ``frame_points`` (M, 3) m, the
-    larger cloud ``points`` were drawn from, when given: a subsample's own frame turns with
+    subsample in the frame of the given points (``frame_sample``), or of ``frame_points``
+    (M, 3) m, the larger cloud ``points`` were drawn from, when given: a subsample's own frame turns with
     its noise where the shape's first two variances are close.
     """
     if not prompts:
@@ -152,7 +166,7 @@ def segment_parts(
     k = len(prompts)
     frame = {}  # the canonical frame, for a model that has one
     if getattr(model.cfg, "canonical_frame", False):
-        whole = p if frame_points is None else check_cloud(frame_points, "frame_points")
+        whole = frame_sample(p if frame_points is None else check_cloud(frame_points, "frame_points"))
         axes = principal_axes(torch.as_tensor(whole - whole.mean(0), dtype=pts.dtype, device=device)[None])
         frame["axes"] = axes.expand(k, -1, -1)
     logits = model(pts.expand(k, -1, -1), text_encoder.encode(list(prompts)).to(device),
