@@ -143,6 +143,21 @@ def test_thin_round_parts_are_big_enough_to_hold(category):
                 assert np.ptp(v[:, 2]) >= height and np.ptp(v[:, 0]) >= diameter, (family, seed, part)
 
 
+@pytest.mark.parametrize("family", object_spec("bottle").families)
+def test_every_bottle_neck_is_a_finger_tall_and_steps_in_under_its_cap(family):
+    # Where neck and cap have one radius a depth cloud shows one cylinder: no model can split them.
+    least_step = 0.0015 if family == "long_neck" else 0.002
+    for seed in SEEDS:
+        pm = generate_object("bottle", seed, family)
+        neck, cap = part_vertices(pm, "neck"), part_vertices(pm, "cap")
+        z_cap = cap[:, 2].min()
+        radius = lambda v: np.hypot(v[:, 0], v[:, 1])  # noqa: E731
+        neck_r = radius(neck[neck[:, 2] >= z_cap - 0.001]).max()
+        cap_r = radius(cap[cap[:, 2] <= z_cap + 0.002]).max()
+        assert cap_r - neck_r >= least_step - 2e-4, (family, seed, cap_r, neck_r)
+        assert np.ptp(neck[:, 2]) >= 0.018 - 1e-3, (family, seed, np.ptp(neck[:, 2]))
+
+
 FAMILY_CASES = [(c, f) for c in list_categories() for f in object_spec(c).families]
 
 

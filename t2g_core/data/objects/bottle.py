@@ -2,16 +2,20 @@
 
 Frame: standing upright on z = 0, axis on +z, cap at the top. The shoulder
 belongs to the body; the neck is the part between the body and the cap.
+Every neck is at least 1.8 cm tall and steps in under its cap by the cap's
+wall (2-3.5 mm in radius; 1.5-2.5 mm under a capsule or crown), as on real
+bottles, so neck and cap meet at an edge a depth camera sees.
 Families:
 
-- ``screw_cap``: water and soda bottles: a rounded or conical shoulder, a
-  short neck (1.2-3 cm, often with the PET ring) and a ribbed screw cap.
+- ``screw_cap``: water and soda bottles: a rounded, conical or flat
+  shoulder, a short neck (2-3.2 cm, often with the PET ring) and a ribbed
+  screw cap.
 - ``long_neck``: wine and beer bottles: a short rounded shoulder, a long
   neck (5-10 cm) and a capsule or crown cap.
 - ``tapered``: no shoulder: the body narrows steadily from low on its side
   into the neck (sauce, oil and flask bottles), screw or sports cap.
 - ``flip_cap``: squeeze bottles: a straight body with a flat, short
-  shoulder, a short wide neck (1.2-2 cm) and a flip-top cap with a hinge and thumb tab.
+  shoulder, a short wide neck (1.8-2.5 cm) and a flip-top cap with a hinge and thumb tab.
 
 Sizes: overall height 10-33 cm, body diameter 4-10 cm, caps 2.4-4 cm across.
 """
@@ -54,8 +58,13 @@ def body_profile(rng: np.random.Generator, family: str, height: float, radius: f
     elif style == "rounded":
         knots += [[0.5 * side, radius]]
     knots += [[side, r_side]]
-    if family == "screw_cap" and rng.random() < 0.4:  # a straight conical shoulder
+    top = rng.choice(["conical", "flat", "round"], p=[0.3, 0.3, 0.4]) if family == "screw_cap" else "round"
+    if top == "conical":  # a straight conical shoulder
         knots += [[side + 0.85 * shoulder, neck_r * 1.15], [height, neck_r]]
+    elif top == "flat":  # a near-horizontal shoulder a few millimetres high (medicine and cosmetic bottles)
+        rise = rng.uniform(0.004, 0.01)
+        knots[-1] = [height - rise, r_side]
+        knots += [[height - 0.35 * rise, r_side - 0.6 * rise], [height, neck_r]]
     else:  # a convex quarter-round shoulder (flat and short on squeeze bottles)
         a = np.linspace(0.25, 1.0, 4) * np.pi / 2
         knots += np.stack([side + shoulder * np.sin(a), neck_r + (r_side - neck_r) * np.cos(a)], axis=1).tolist()
@@ -104,24 +113,30 @@ def generate(rng: np.random.Generator, family: str) -> PartMesh:
         cap_r = rng.uniform(0.0135, 0.016)
         cap_h = rng.uniform(0.008, 0.012) if rng.random() < 0.4 else rng.uniform(0.025, 0.045)
         neck_len = rng.uniform(0.05, min(0.10, 0.3 * height))
+        wall = rng.uniform(0.0015, 0.0025)  # a capsule or crown over the neck's lip
     elif family == "flip_cap":
         cap_r = rng.uniform(max(0.014, 0.4 * radius), min(0.02, 0.75 * radius))
         cap_h = rng.uniform(0.018, 0.028)
-        neck_len = rng.uniform(0.012, 0.02)
+        neck_len = rng.uniform(0.018, 0.025)
+        wall = rng.uniform(0.0025, 0.004)  # under a base ring 0.5 mm inside the lid
     else:
-        cap_r = rng.uniform(0.012, min(0.019, 0.6 * radius))
+        cap_r = rng.uniform(0.013, min(0.019, 0.6 * radius))
         cap_h = rng.uniform(0.012, 0.022)
-        neck_len = rng.uniform(0.014, 0.03)
-    neck_top_r = cap_r - rng.uniform(0.0008, 0.0015)
-    neck_base_r = min(neck_top_r * (rng.uniform(1.15, 1.5) if family == "long_neck" else rng.uniform(1.0, 1.3)),
-                      0.8 * radius)
+        neck_len = rng.uniform(0.02, 0.032)
+        wall = rng.uniform(0.002, 0.0035)
+    neck_top_r = cap_r - wall
+    # wine necks widen into the shoulder; short necks stay under their caps
+    flare = rng.uniform(1.15, 1.5) if family == "long_neck" else rng.uniform(1.0, 1.12)
+    neck_base_r = min(neck_top_r * flare, 0.8 * radius if family == "long_neck" else cap_r - 0.001)
     body_h = height - cap_h - neck_len
 
     body = revolve(body_profile(rng, family, body_h, radius, neck_base_r))
     if family in ("screw_cap", "flip_cap") and rng.random() < 0.35:  # oval bottles, round again at the top
         body = flatten_y(body, rng.uniform(0.65, 0.9), 0.6 * body_h, body_h)
     z0, z1 = body_h - 0.006, body_h + neck_len + 0.004  # overlaps the shoulder and runs into the cap
-    neck = revolve(pchip(np.array([[z0, neck_base_r], [body_h, neck_base_r], [z1, neck_top_r]]), 16))
+    z_top = body_h + neck_len  # the neck reaches its top radius where the cap starts
+    neck = revolve(pchip(np.array([[z0, neck_base_r], [body_h, neck_base_r], [z_top, neck_top_r], [z1, neck_top_r]]),
+                         16))
     if family == "screw_cap" and rng.random() < 0.6:  # the ring under the cap of PET bottles
         zr = body_h + neck_len - rng.uniform(0.004, 0.007)
         neck = neck + revolve(np.array([[zr, neck_top_r + 0.0025], [zr + 0.0025, neck_top_r + 0.0025]]))
