@@ -31,9 +31,11 @@ def table(rows: dict[str, dict], names: tuple[str, ...]) -> str:
     """One markdown table of the ``names`` present in ``rows`` (a row dict per ``metrics.ROW_KEYS``)."""
     lines = ["| row | " + " | ".join(h for h, _ in COLUMNS) + " |",
              "|---|" + "---:|" * len(COLUMNS)]
+    done: set[str] = set()  # a variant named in ``names`` too comes once, after its row
     for base in names:  # a row, then its per-settings variants (ROW@preset)
         for name in [base] + [r for r in rows if r.startswith(base + "@")]:
-            if name in rows:
+            if name in rows and name not in done:
+                done.add(name)
                 lines.append(f"| {name} | " + " | ".join(fmt(rows[name]) for _, fmt in COLUMNS) + " |")
     return "\n".join(lines)
 

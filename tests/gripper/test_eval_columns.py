@@ -20,3 +20,10 @@ def test_table_has_the_gripper_columns():
     header, _, line = text.splitlines()
     assert "gripper valid (%)" in header and "gripper success (%)" in header
     assert "| 50.0 | 50.0 |" in line
+
+
+def test_table_lists_a_variant_once_when_it_is_named_too():
+    rows = {"Ours_template": summarise(pd_cm=np.ones(2)), "Ours_template@paper": summarise(pd_cm=np.ones(2))}
+    text = table(rows, ("Ours_template", "Ours_template@paper"))
+    names = [line.split("|")[1].strip() for line in text.splitlines()[2:]]
+    assert names == ["Ours_template", "Ours_template@paper"]
