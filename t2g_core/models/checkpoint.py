@@ -100,31 +100,6 @@ def model_from_checkpoint(ckpt: dict) -> nn.Module:
     return model
 
 
-def load_grown_state(model: nn.Module, state: dict[str, torch.Tensor]) -> list[str]:
-    """Load ``state`` (an ``--init`` checkpoint's weights) into ``model``, whose config may give
-    some linear layers more inputs (appended after the old ones, e.g. ``point_xyz``): their new
-    input columns start at zero, so the model first computes what the checkpoint did. Every
-    other tensor must match in name and shape (InputError). Returns the names of grown weights."""
-    own = model.state_dict()
-    if set(own) != set(state):
-        diff = sorted(set(own) ^ set(state))
-        raise InputError(f"the --init weights do not fit this model: {len(diff)} tensors differ by name "
-                         f"(e.g. {diff[0]}); train it from scratch or with the checkpoint's own config")
-    fitted, grown = {}, []
-    for name, old in state.items():
-        new = own[name]
-        if new.shape == old.shape:
-            fitted[name] = old
-        elif old.dim() == 2 and new.shape[0] == old.shape[0] and new.shape[1] > old.shape[1]:
-            fitted[name] = torch.cat([old, old.new_zeros(old.shape[0], new.shape[1] - old.shape[1])], dim=1)
-            grown.append(name)
-        else:
-            raise InputError(f"the --init weight {name} has shape {tuple(old.shape)}; this model's config "
-                             f"needs {tuple(new.shape)}")
-    model.load_state_dict(fitted)
-    return grown
-
-
 def load_checkpoint(path: str | Path, device: str | torch.device = "cpu") -> tuple[nn.Module, dict]:
     """(model in eval mode on ``device``, meta) of any model kind; ``meta`` also carries
     ``kind`` and ``config``."""

@@ -241,10 +241,6 @@ class PointNet2Config:
     sa2_k: int = 16
     sa2_widths: tuple[int, ...] = (64, 128)
     fp_widths: tuple[int, ...] = (64, 64)  # segmentation path only
-    # Segmentation path: the last propagation also takes each point's own coordinates (in units of
-    # sa2_radius), so part boundaries fall at point resolution rather than at the first level's
-    # centroid spacing (1-2 cm on a bottle, the height of its neck).
-    point_xyz: bool = False
 
     @property
     def out_channels(self) -> int:
@@ -279,7 +275,7 @@ class PointNet2(nn.Module):
         if with_propagation:
             c2 = coarse_channels or cfg.sa2_widths[-1]
             self.fp2 = FeaturePropagation(c2 + cfg.sa1_widths[-1], cfg.fp_widths)
-            self.fp1 = FeaturePropagation(cfg.fp_widths[-1] + c0 + 3 * cfg.point_xyz, cfg.fp_widths)
+            self.fp1 = FeaturePropagation(cfg.fp_widths[-1] + c0, cfg.fp_widths)
 
     def forward(self, points: torch.Tensor, normals: torch.Tensor | None = None) -> PointLevels:
         """points: (B, N, 3) m; normals: (B, N, 3) unit, required iff ``use_normals``."""
@@ -293,8 +289,4 @@ class PointNet2(nn.Module):
     def propagate(self, levels: PointLevels, coarse_feats: torch.Tensor) -> torch.Tensor:
         """Per-point features (B, N, fp_widths[-1]) from coarse features (B, M2, C) at ``levels.xyz2``."""
         f1 = self.fp2(levels.xyz1, levels.feats1, levels.xyz2, coarse_feats)
-        fine = levels.feats0
-        if self.cfg.point_xyz:
-            xyz = levels.xyz0 / self.cfg.sa2_radius
-            fine = xyz if fine is None else torch.cat([fine, xyz], dim=-1)
-        return self.fp1(levels.xyz0, fine, levels.xyz1, f1)
+        return self.fp1(levels.xyz0, levels.feats0, levels.xyz1, f1)

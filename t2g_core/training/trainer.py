@@ -40,8 +40,7 @@ from t2g_core.domain.atomic_file import atomic_path
 from t2g_core.errors import InputError
 from t2g_core.hand import load_hand
 from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
-from t2g_core.models.checkpoint import (MODEL_KINDS, build_model, default_config, load_grown_state, read_checkpoint,
-                                       save_checkpoint)
+from t2g_core.models.checkpoint import MODEL_KINDS, build_model, default_config, read_checkpoint, save_checkpoint
 from t2g_core.models.config import apply_overrides, from_dict
 from t2g_core.models.diffusion.model import NULL_PROMPT
 from t2g_core.models.grasp_codec import GraspNormalizer
@@ -125,10 +124,7 @@ class Trainer:
         if self.grasps:
             self.model.normalizer = GraspNormalizer.fit(self.train_set.stats_vectors())
         if init is not None:
-            # its normaliser too: the weights expect it; layers an override widened start as they were
-            grown = load_grown_state(self.model, init["state_dict"])
-            if grown and ctx.is_main:
-                print(f"t2g train: --init weights widened with zero inputs: {', '.join(grown)}", flush=True)
+            self.model.load_state_dict(init["state_dict"])  # its normaliser too: the weights expect it
         self.model.to(ctx.device)
         joints = self._joint_subset()
         objective = self._objective(self.model, joints)

@@ -6,8 +6,7 @@ import torch
 
 from t2g_core.errors import InputError
 from t2g_core.models.blocks import Attention
-from t2g_core.models.checkpoint import (build_model, default_config, load_checkpoint, load_grown_state, read_checkpoint,
-                                       save_checkpoint)
+from t2g_core.models.checkpoint import build_model, default_config, load_checkpoint, read_checkpoint, save_checkpoint
 from t2g_core.models.config import apply_overrides, from_dict
 from t2g_core.models.fusion import AddFusion, FusionConfig, MultiModalAttention
 
@@ -111,24 +110,6 @@ def test_segnet_axis_flips_draw_frame_signs_in_training_only(tiny_model, random_
     m.cfg.axis_flips = False
     with torch.no_grad():
         torch.testing.assert_close(m(pts, text), a, rtol=0, atol=1e-6)  # off: training mode sees the same frame
-
-
-def test_segnet_point_coordinates_grow_from_a_checkpoint_without_them(tiny_model, random_text):
-    old = tiny_model("segnet")
-    grown = build_model("segnet", apply_overrides(old.cfg, ["condition.point.point_xyz=true"]))
-    assert load_grown_state(grown, old.state_dict()) == ["condition.points.fp1.mlp.0.weight"]
-    pts, text = torch.randn(3, 64, 3) * 0.05, random_text(3)
-    old.eval(), grown.eval()
-    with torch.no_grad():
-        torch.testing.assert_close(grown(pts, text), old(pts, text))  # the new inputs start at zero
-    grown.train()
-    grown(pts, text)[..., 1].sum().backward()
-    w = grown.condition.points.fp1.mlp[0].weight
-    assert w.grad[:, -3:].abs().sum() > 0  # ... and learn: each point's own coordinates reach the head
-    with pytest.raises(InputError, match="shape"):
-        load_grown_state(old, grown.state_dict())  # fewer inputs than the weights: no silent cut
-    with pytest.raises(InputError, match="by name"):
-        load_grown_state(old, {k: v for k, v in old.state_dict().items() if not k.startswith("head.")})
 
 
 def test_fusions_respect_the_text_padding_mask(tiny_model):
