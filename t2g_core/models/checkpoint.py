@@ -90,6 +90,11 @@ def read_checkpoint(path: str | Path) -> dict:
         raise InputError(f"cannot read checkpoint {path}: {exc}") from exc
     if not isinstance(ckpt, dict) or ckpt.get("format") != FORMAT or ckpt.get("kind") not in MODEL_KINDS:
         raise InputError(f"{path} is not a Text2Grasp checkpoint (format {FORMAT})")
+    try:  # a config this version cannot build: made by another version, or edited
+        from_dict(MODEL_KINDS[ckpt["kind"]][0], ckpt.get("config", {}))
+    except (TypeError, ValueError, AttributeError) as exc:
+        raise InputError(f"{path} holds a {ckpt['kind']} config this version of text2grasp_ros cannot build "
+                         f"({exc}); load it with the version that trained it, or train it again") from exc
     return ckpt
 
 
@@ -104,6 +109,10 @@ def load_checkpoint(path: str | Path, device: str | torch.device = "cpu") -> tup
     """(model in eval mode on ``device``, meta) of any model kind; ``meta`` also carries
     ``kind`` and ``config``."""
     ckpt = read_checkpoint(path)
-    model = model_from_checkpoint(ckpt).to(device).eval()
+    try:
+        model = model_from_checkpoint(ckpt).to(device).eval()
+    except RuntimeError as exc:  # weights that do not fit the config they came with
+        raise InputError(f"the weights in {path} do not fit its own {ckpt['kind']} config: "
+                         f"{str(exc).splitlines()[0]}") from exc
     meta = dict(ckpt.get("meta", {}), kind=ckpt["kind"], config=ckpt["config"])
     return model, meta

@@ -165,3 +165,18 @@ def test_unreadable_checkpoints_are_input_errors(tmp_path):
     torch.save({"format": 99}, tmp_path / "other.pt")
     with pytest.raises(InputError, match="not a Text2Grasp checkpoint"):
         read_checkpoint(tmp_path / "other.pt")
+
+
+def test_checkpoints_of_another_version_are_input_errors(tmp_path, tiny_model):
+    path = tmp_path / "segnet.pt"
+    save_checkpoint(path, tiny_model("segnet"), {})
+    ckpt = torch.load(path, weights_only=True)
+    ckpt["config"]["condition"]["point"]["a_newer_field"] = True  # as a later version would write it
+    torch.save(ckpt, tmp_path / "newer.pt")
+    with pytest.raises(InputError, match="newer.pt holds a segnet config .*a_newer_field"):
+        load_checkpoint(tmp_path / "newer.pt")
+    ckpt = torch.load(path, weights_only=True)
+    ckpt["config"]["head_width"] = 12  # the weights are 8 wide
+    torch.save(ckpt, tmp_path / "edited.pt")
+    with pytest.raises(InputError, match="weights in .*edited.pt do not fit"):
+        load_checkpoint(tmp_path / "edited.pt")
