@@ -78,9 +78,9 @@ def objects() -> dict[str, PartMesh]:
                                         "shaft": _horizontal(_cylinder(0.003, 0.10, 0.0), 0.10)}),
         "wine_glass": ("wine_glass", {
             "base": _cylinder(0.035, 0.004, 0.0), "stem": _cylinder(0.004, 0.09, 0.004),
-            "bowl": _bowl(0.04, 0.08, 0.174)}),
+            "bowl": _bowl(0.04, 0.082, 0.174)}),  # its tip 2 mm into the stem: one solid
         "frying_pan": ("frying_pan", {"pan": _cylinder(0.12, 0.04, 0.0),
-                                      "handle": _box([0.18, 0.03, 0.012], [0.21, 0, 0.03])}),
+                                      "handle": _box([0.18, 0.03, 0.012], [0.205, 0, 0.03])}),  # 5 mm into the pan
         "flashlight": ("flashlight", {"body": _horizontal(_cylinder(0.014, 0.14, 0.0), 0.0),
                                       "head": _horizontal(_cylinder(0.022, 0.05, 0.0), 0.14)}),
     }
@@ -88,8 +88,11 @@ def objects() -> dict[str, PartMesh]:
     for name, (category, parts) in made.items():
         names = tuple(parts)
         meshes = list(parts.values())
-        labels = np.concatenate([np.full(len(m.faces), i) for i, m in enumerate(meshes)])
-        whole = trimesh.util.concatenate(meshes)
+        # One solid: a scan sees only the outer surface, not the discs where the parts meet inside it.
+        whole = trimesh.boolean.union(meshes, engine="manifold")
+        centres = whole.triangles_center
+        gaps = np.stack([np.abs(trimesh.proximity.signed_distance(m, centres)) for m in meshes], axis=1)
+        labels = gaps.argmin(1)  # each face belongs to the part whose surface it lies on
         out[name] = PartMesh(np.asarray(whole.vertices, dtype=np.float64), np.asarray(whole.faces, dtype=np.int64),
                              labels.astype(np.int64), names, category)
     return out

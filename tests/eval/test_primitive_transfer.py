@@ -25,6 +25,20 @@ def test_objects_name_every_part_of_their_category_and_label_every_face():
         assert set(np.unique(mesh.face_labels)) == set(range(len(mesh.part_names))), name
         extent = np.ptp(mesh.vertices, axis=0).max()
         assert 0.05 < extent < 0.5, (name, extent)  # hand-held, in metres
+        solid = mesh.to_trimesh()
+        assert solid.is_watertight and solid.body_count == 1, name  # one solid, its parts joined
+
+
+def test_a_scan_holds_no_point_inside_the_solid():
+    script = _script()
+    mesh = script.objects()["bottle"]
+    cloud = script.scan(mesh, seed=1)
+    back = (cloud.points - cloud.translation) @ cloud.rotation
+    radius = np.hypot(back[:, 0], back[:, 1])
+    # the discs where body, neck and cap meet lie inside the bottle (z = 15 and 18 cm, off its surface)
+    inner = (np.isclose(back[:, 2], 0.15, atol=1e-4) & (radius < 0.015 - 1e-4)) | \
+            (np.isclose(back[:, 2], 0.18, atol=1e-4) & (radius < 0.015 - 1e-4))
+    assert not inner.any()
 
 
 def test_a_scan_is_the_mesh_in_a_camera_pose_with_its_true_labels():
