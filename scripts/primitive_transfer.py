@@ -24,6 +24,7 @@ from scipy.spatial.transform import Rotation
 
 from t2g_core import Text2Grasp
 from t2g_core.domain.taxonomy import template_prompt
+from t2g_core.geometry.outer_surface import outer_surface
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.metrics import contact_part_labels
 
@@ -86,15 +87,13 @@ def objects() -> dict[str, PartMesh]:
     }
     out = {}
     for name, (category, parts) in made.items():
-        names = tuple(parts)
         meshes = list(parts.values())
-        # One solid: a scan sees only the outer surface, not the discs where the parts meet inside it.
-        whole = trimesh.boolean.union(meshes, engine="manifold")
-        centres = whole.triangles_center
-        gaps = np.stack([np.abs(trimesh.proximity.signed_distance(m, centres)) for m in meshes], axis=1)
-        labels = gaps.argmin(1)  # each face belongs to the part whose surface it lies on
-        out[name] = PartMesh(np.asarray(whole.vertices, dtype=np.float64), np.asarray(whole.faces, dtype=np.int64),
-                             labels.astype(np.int64), names, category)
+        labels = np.concatenate([np.full(len(m.faces), i) for i, m in enumerate(meshes)])
+        whole = trimesh.util.concatenate(meshes)
+        # one solid: a scan sees only the outer surface, not the discs where the parts meet inside it
+        out[name] = outer_surface(PartMesh(np.asarray(whole.vertices, dtype=np.float64),
+                                           np.asarray(whole.faces, dtype=np.int64), labels.astype(np.int64),
+                                           tuple(parts), category))
     return out
 
 

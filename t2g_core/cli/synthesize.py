@@ -40,6 +40,7 @@ def load_input(args) -> np.ndarray:
     before any work is done (the models take seconds to load)."""
     from t2g_core.errors import InputError
     from t2g_core.geometry.mesh_io import load_mesh, load_points
+    from t2g_core.geometry.outer_surface import outer_surface
     from t2g_core.geometry.sampling import sample_surface
     from t2g_core.geometry.validate import UnitError, check_points
     from t2g_core.text import check_text
@@ -48,7 +49,8 @@ def load_input(args) -> np.ndarray:
         raise InputError(f"--out {args.out} is a file; give a folder for the results")
     check_text(args.prompt)
     if args.mesh:
-        points = sample_surface(load_mesh(args.mesh), MESH_SAMPLES, seed=0 if args.seed is None else args.seed).points
+        mesh = outer_surface(load_mesh(args.mesh))  # no samples on faces buried inside other pieces
+        points = sample_surface(mesh, MESH_SAMPLES, seed=0 if args.seed is None else args.seed).points
     else:
         points = load_points(args.points)
     points = points if args.units == "m" else np.asarray(points, dtype=np.float64) * UNITS[args.units]

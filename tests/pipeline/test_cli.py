@@ -68,6 +68,21 @@ def test_segment_from_mesh(tmp_path):
     assert mask.shape == (4096,) and points.shape == (4096, 3) and d["points_file"].endswith("points.npy")
 
 
+def test_a_mesh_of_overlapping_pieces_is_sampled_on_its_outer_surface_only(tmp_path):
+    import trimesh
+
+    body = trimesh.creation.cylinder(radius=0.04, height=0.09)
+    handle = trimesh.creation.box([0.05, 0.012, 0.06], transform=trimesh.transformations.translation_matrix(
+        [0.05, 0, 0]))  # pushed 1.5 cm into the body's wall, as in many CAD assets
+    trimesh.util.concatenate([body, handle]).export(tmp_path / "mug.stl")
+    code = main(["segment", "--mesh", str(tmp_path / "mug.stl"), "--prompt", "grasp the handle of the mug",
+                 "--out", str(tmp_path / "s"), "--json", str(tmp_path / "s.json")])
+    assert code == 0
+    points = np.load(tmp_path / "s" / "points.npy")
+    inside_body = np.hypot(points[:, 0], points[:, 1]) < 0.04 * np.cos(np.pi / 32) - 1e-4  # 32-gon's chords
+    assert not (inside_body & (np.abs(points[:, 2]) < 0.045 - 1e-4)).any()  # none on the buried handle end
+
+
 def test_segment_gives_one_mask_entry_per_input_row(tmp_path, mug_cloud):
     holes = mug_cloud.astype(np.float64).copy()
     holes[::7] = np.nan  # a depth camera's holes
