@@ -4,6 +4,8 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 
+from t2g_core.domain.seeds import MAX_SEED, SEED_BITS
+
 
 def int_at_least(low: int) -> Callable[[str], int]:
     """A type: an integer >= ``low``."""
@@ -21,8 +23,9 @@ def int_at_least(low: int) -> Callable[[str], int]:
 
 
 def seed(text: str) -> int:
-    """A type: a random seed, an integer from 0 to 2**63 - 1 (leave the option out for a random one)."""
+    """A type: a random seed, an integer from 0 to 2**63 - 1 (leave the option out for a random one;
+    the rule of ``domain.seeds``)."""
     value = int_at_least(0)(text)
-    if value >= 2**63:
-        raise argparse.ArgumentTypeError(f"must be below 2**63, got {value}")
+    if value >= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"must be below 2**{SEED_BITS}, got {value}")
     return value

@@ -28,6 +28,7 @@ import numpy as np
 import torch
 from numpy.typing import ArrayLike
 
+from t2g_core.domain.seeds import check_seed
 from t2g_core.domain.taxonomy import CATEGORY_BY_KEY, PART_DISPLAY, template_prompt
 from t2g_core.errors import InputError
 from t2g_core.geometry.sampling import subsample_points
@@ -110,18 +111,6 @@ class PipelineConfig:
         p = get_preset(preset)
         return replace(self, diffusion_steps=p.diffusion_steps, eta=p.eta, candidates_per_grasp=p.candidates_per_grasp,
                        optim=preset_optim(p, self.optim))
-
-
-MAX_SEED = 2**63  # torch generators take seeds below it; numpy's any non-negative one
-
-
-def check_seed(seed: object) -> int | None:
-    """``seed`` as an int in [0, 2**63), or None (a random draw); InputError for anything else."""
-    if seed is None:
-        return None
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < MAX_SEED:
-        raise InputError(f"seed must be an integer from 0 to 2**63 - 1, or None for a random one; got {seed!r}")
-    return int(seed)
 
 
 class Text2Grasp:
