@@ -9,6 +9,11 @@ Energy per grasp (all distances in metres):
   by ``lambda_part`` and the rest by ``lambda_rest`` (``lambda_rest`` <
   ``lambda_part``, so fingers settle on the part the prompt names);
 - penetration: squared depth of hand vertices inside the object field;
+- others (not in the paper; 0 by default): how far the skin comes within
+  ``others_margin`` of the points of the object's other parts, summed over
+  the vertices: on a short part between two others (a bottle's neck under
+  its cap) the fingertips alone can reach the part while the rest of the
+  finger holds its neighbour, and the grasp's contacts then name the neighbour;
 - joint limits and self-collision from the hand model.
 Adamax over pose, shape and translation with their own learning rates (the
 paper's 1e-2, 1e-5, 1e-4), written out over one packed (G, 61) parameter
@@ -24,7 +29,7 @@ from dataclasses import dataclass, field
 import torch
 
 from t2g_core.hand.base import FINGERS
-from t2g_core.optim.object_field import PART, SDF, ObjectField
+from t2g_core.optim.object_field import PART, REST, SDF, ObjectField
 
 OPT_MODES = ("none", "global", "finger", "finger_part")
 
@@ -48,6 +53,10 @@ class OptimConfig:
     # Force closure of the fingers in use (0: the paper's energy, without it): squared net wrench of
     # unit inward normal forces at their tip centres, torque about their centroid per 5 cm.
     w_closure: float = 0.0
+    # Skin kept off the other parts (0: the paper's energy, without it): per vertex, how far (m) it
+    # comes within ``others_margin`` m of the points not on the named part (``finger_part`` only).
+    w_others: float = 0.0
+    others_margin: float = 0.005  # the scores' contact distance (pipeline.scoring.CONTACT_M)
     # A grasp stops when its energy fell by less than ``tolerance`` of itself over the last
     # ``window`` iterations (0: every grasp runs all ``iterations``, the paper's budget).
     tolerance: float = 0.0
@@ -62,12 +71,16 @@ class OptimConfig:
             raise ValueError(f"tolerance must lie in [0, 1), got {self.tolerance}")
         if self.window < 1:
             raise ValueError(f"window must be >= 1, got {self.window}")
+        if self.w_others < 0 or self.others_margin <= 0:
+            raise ValueError(f"w_others must be >= 0 and others_margin > 0, got {self.w_others}, "
+                             f"{self.others_margin}")
 
     @property
     def weights(self) -> dict[str, float]:
         """The weight of each energy term in the total (``energy``'s keys but max_depth)."""
         return {"contact": self.w_contact, "penetration": self.w_penetration, "limit": self.w_limit,
-                "self_collision": self.w_self, "prior": self.w_prior, "closure": self.w_closure}
+                "self_collision": self.w_self, "prior": self.w_prior, "closure": self.w_closure,
+                "others": self.w_others}
 
 
 @dataclass
@@ -96,14 +109,16 @@ def energy(hand, pose, betas, transl, fingers, obj: ObjectField, cfg: OptimConfi
            tips: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
     """Energy terms (G,) of grasps; ``fingers`` (G, 5) in {0, 1} marks the fingers to put in contact.
 
-    Terms: contact (m), penetration (m^2), limit (rad^2), self_collision (m^2), prior (rad^2) and
-    max_depth (m, detached). ``tips``: ``tip_index(hand)``, when the caller keeps it across calls.
+    Terms: contact (m), penetration (m^2), limit (rad^2), self_collision (m^2), prior (rad^2),
+    closure, others (m) and max_depth (m, detached). ``tips``: ``tip_index(hand)``, when the caller
+    keeps it across calls.
     """
     outp = hand(pose, betas, transl)
     tips = tip_index(hand) if tips is None else tips
     use = torch.ones_like(fingers) if cfg.mode == "global" else fingers
     weight = use / use.sum(1, keepdim=True).clamp(min=1.0)  # mean over the fingers in use
-    contact, penetration, max_depth = _SurfaceTerms.apply(outp.vertices.movedim(-1, 0), obj, tips, weight, cfg)
+    contact, penetration, others, max_depth = _SurfaceTerms.apply(outp.vertices.movedim(-1, 0), obj, tips, weight,
+                                                                  cfg)
     return {
         "contact": contact,
         "penetration": penetration,
@@ -112,6 +127,7 @@ def energy(hand, pose, betas, transl, fingers, obj: ObjectField, cfg: OptimConfi
         "prior": (pose[:, 3:] - pose0[:, 3:]).square().sum(1),
         "closure": (closure(outp.vertices, tips, use, obj) if cfg.w_closure > 0
                     else torch.zeros_like(contact)),
+        "others": others,
         "max_depth": max_depth,
     }
 
@@ -140,9 +156,10 @@ class _SurfaceTerms(torch.autograd.Function):
 
     xyz (3, G, V) hand vertices (coordinate first), tips (5, K) vertex ids, weight (G, 5) of each
     finger's tip distance -> contact (G,) m (weighted closest-tip distances), penetration (G,) m^2
-    (squared depths summed over the vertices), max_depth (G,) m (not differentiated). The SDF is
-    looked up at every vertex, the distance to the named part only at the tip sets (the one term
-    that reads it). Gradients equal autograd's through ``ObjectField.query`` (tests/perf_checks).
+    (squared depths summed over the vertices), others (G,) m (summed closeness within the margin to
+    the other parts; zeros unless ``cfg.w_others``), max_depth (G,) m (not differentiated). The SDF
+    is looked up at every vertex, the distance to the named part only at the tip sets (the one term
+    that reads it), the distance to the other parts at every vertex when the others term is on. Gradients equal autograd's through ``ObjectField.query`` (tests/perf_checks).
     """
 
     @staticmethod
@@ -150,9 +167,17 @@ class _SurfaceTerms(torch.autograd.Function):
         need = ctx.needs_input_grad[0]
         g, k = xyz.shape[1], tips.shape[1]
         flat = tips.reshape(-1)
-        sdf, sdf_grad = obj.values_and_gradients(xyz, (SDF,), gradient=need)      # (1, G, V), (1, 3, G, V)
-        at_sdf = sdf[0].index_select(1, flat).view(g, 5, k)                       # sdf at the tip sets
         part = cfg.mode == "finger_part"
+        others = part and cfg.w_others > 0
+        # (C, G, V), (C, 3, G, V): sdf, and the distance to the other parts when that term is on
+        values, grads = obj.values_and_gradients(xyz, (SDF, REST) if others else (SDF,), gradient=need)
+        sdf, sdf_grad = values[:1], None if grads is None else grads[:1]
+        at_sdf = sdf[0].index_select(1, flat).view(g, 5, k)                       # sdf at the tip sets
+        if others:
+            closeness = (cfg.others_margin - values[1]).clamp_min(0.0)            # (G, V) m
+            rest_grad = None if grads is None else grads[1] * (closeness > 0)     # (3, G, V)
+        else:
+            closeness, rest_grad = torch.zeros_like(sdf[0]), None
         part_grad = None
         if part:
             at_part, part_grad = obj.values_and_gradients(xyz.index_select(2, flat), (PART,), gradient=need)
@@ -164,20 +189,22 @@ class _SurfaceTerms(torch.autograd.Function):
         tip_dist, pick = d.min(dim=-1)                                   # (G, 5), closest tip vertex
         depth = (-sdf[0]).clamp_min(0.0)                                 # (G, V)
         sign = at_sdf.gather(-1, pick.unsqueeze(-1)).squeeze(-1).sign()
-        ctx.save_for_backward(sdf_grad, part_grad, depth, tips, pick, sign, weight)
+        ctx.save_for_backward(sdf_grad, part_grad, rest_grad, depth, tips, pick, sign, weight)
         ctx.pulls = (cfg.lambda_part, cfg.lambda_rest if part else 1.0)  # weights of d_part and |sdf| in d
-        return (tip_dist * weight).sum(1), depth.square().sum(1), depth.amax(1)
+        return (tip_dist * weight).sum(1), depth.square().sum(1), closeness.sum(1), depth.amax(1)
 
     @staticmethod
     @torch.autograd.function.once_differentiable
-    def backward(ctx, g_contact, g_penetration, _g_depth):
-        sdf_grad, part_grad, depth, tips, pick, sign, weight = ctx.saved_tensors
+    def backward(ctx, g_contact, g_penetration, g_others, _g_depth):
+        sdf_grad, part_grad, rest_grad, depth, tips, pick, sign, weight = ctx.saved_tensors
         g_tip = weight * g_contact.unsqueeze(1)                           # (G, 5)
         vertex = tips.expand(depth.shape[0], -1, -1).gather(-1, pick.unsqueeze(-1)).squeeze(-1)  # (G, 5)
         part_pull, sdf_pull = ctx.pulls
         g_sdf = depth * (-2.0 * g_penetration.unsqueeze(1))              # (G, V)
         g_sdf.scatter_add_(1, vertex, sdf_pull * sign * g_tip)
         out = g_sdf.unsqueeze(0) * sdf_grad[0]                           # (3, G, V)
+        if rest_grad is not None:                                        # closeness = margin - d_rest
+            out -= g_others.view(1, -1, 1) * rest_grad
         if part_grad is not None:
             # the part channel's gradient at each finger's picked tip row of the (G, 5 K) lookup
             row = (torch.arange(5, device=pick.device) * tips.shape[1] + pick).unsqueeze(0).expand(3, -1, -1)

@@ -3,9 +3,12 @@
 ``paper`` is the paper's procedure: the DDPM sampler over all T = 100 steps
 and 200 contact-optimisation iterations for every grasp. ``fast`` samples the
 same trained model with a few deterministic DDIM steps, stops each grasp's
-optimisation once its energy no longer falls and adds a force-closure term to
-the optimiser's energy (opposed contacts hold better); its settings were chosen on
-the validation split (NOTES.md gives both presets' measured cost and quality).
+optimisation once its energy no longer falls and adds two terms to the
+optimiser's energy: force closure (opposed contacts hold better) and the skin
+kept off the object's other parts (a short part between two others, such as a
+bottle's neck, is then held by more than the fingertips); its settings were
+chosen on the validation split (NOTES.md gives both presets' measured cost and
+quality).
 Both make ``candidates_per_grasp`` grasps per grasp returned and keep the best.
 """
 from __future__ import annotations
@@ -28,8 +31,9 @@ class SettingsPreset:
     parameter by about its rate per iteration, so a shorter budget needs
     larger steps to travel as far); opt_closure: the weight of the
     optimiser's force-closure term (``OptimConfig.w_closure``; 0: the paper's
-    energy, without it); candidates_per_grasp: grasps made, optimised and
-    scored per grasp returned.
+    energy, without it); opt_others: the weight of its term keeping the skin
+    off the object's other parts (``OptimConfig.w_others``; 0: without it);
+    candidates_per_grasp: grasps made, optimised and scored per grasp returned.
     """
 
     name: str
@@ -41,13 +45,14 @@ class SettingsPreset:
     opt_lr_scale: float
     opt_closure: float
     candidates_per_grasp: int
+    opt_others: float = 0.0
 
     def to_json(self) -> dict:
         return asdict(self)
 
 
 FAST = SettingsPreset("fast", diffusion_steps=10, eta=0.0, opt_iterations=60, opt_tolerance=0.01, opt_window=10,
-                      opt_lr_scale=3.0, opt_closure=0.5, candidates_per_grasp=2)
+                      opt_lr_scale=3.0, opt_closure=0.5, candidates_per_grasp=2, opt_others=60.0)
 PAPER = SettingsPreset("paper", diffusion_steps=None, eta=1.0, opt_iterations=200, opt_tolerance=0.0,
                        opt_window=10, opt_lr_scale=1.0, opt_closure=0.0, candidates_per_grasp=2)
 PRESETS: dict[str, SettingsPreset] = {p.name: p for p in (FAST, PAPER)}

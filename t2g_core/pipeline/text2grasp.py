@@ -55,11 +55,12 @@ MAX_POINT_RADIUS_M = 0.02
 
 
 def preset_optim(preset: SettingsPreset, base: OptimConfig = OptimConfig()) -> OptimConfig:
-    """``base`` with the optimiser settings of ``preset``: its budget, stopping rule and closure
-    weight, and ``OptimConfig``'s default learning rates times its ``opt_lr_scale``."""
+    """``base`` with the optimiser settings of ``preset``: its budget, stopping rule, closure and
+    others weights, and ``OptimConfig``'s default learning rates times its ``opt_lr_scale``."""
     paper = OptimConfig()
     return replace(base, iterations=preset.opt_iterations, tolerance=preset.opt_tolerance, window=preset.opt_window,
-                   w_closure=preset.opt_closure, lr_pose=paper.lr_pose * preset.opt_lr_scale,
+                   w_closure=preset.opt_closure, w_others=preset.opt_others,
+                   lr_pose=paper.lr_pose * preset.opt_lr_scale,
                    lr_betas=paper.lr_betas * preset.opt_lr_scale, lr_transl=paper.lr_transl * preset.opt_lr_scale)
 
 

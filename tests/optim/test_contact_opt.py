@@ -6,7 +6,7 @@ import torch
 from t2g_core.hand import load_hand
 from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
 from t2g_core.optim import OptimConfig, build_object_field, optimise_grasps
-from t2g_core.optim.object_field import PART, SDF
+from t2g_core.optim.object_field import PART, REST, SDF
 
 
 @pytest.fixture(scope="module")
@@ -88,3 +88,27 @@ def test_closure_is_low_for_opposed_tips_and_high_for_tips_on_one_side():
     assert c[0] < 0.05 and c[1] > 1.0, c  # opposed unit forces cancel; two on one face add up
     c.sum().backward()
     assert torch.isfinite(verts.grad).all() and verts.grad[:, 2:].abs().max() == 0  # unused fingers: no pull
+
+
+def test_others_term_lifts_the_skin_off_the_other_part(setup):
+    skin, field, pose, transl = setup
+    fingers = torch.ones(4, 5)
+    low = transl - torch.tensor([0.0, 0.0, 0.06])  # the palm beside the boundary of the two halves
+    cfg = dict(mode="finger_part", iterations=150, lr_transl=1e-3)
+
+    def closeness(res):  # (G,) m: the others term, from the field directly
+        vals = field.query(skin(res.pose, res.betas, res.transl).vertices)
+        return (0.005 - vals[..., REST]).clamp(min=0.0).sum(1)
+
+    plain = optimise_grasps(skin, pose, torch.zeros(4, 10), low, fingers, field, OptimConfig(**cfg))
+    lifted = optimise_grasps(skin, pose, torch.zeros(4, 10), low, fingers, field, OptimConfig(w_others=60.0, **cfg))
+    assert torch.equal(plain.losses["others"], torch.zeros(4))  # off by default: not even looked up
+    assert torch.allclose(lifted.losses["others"], closeness(lifted), atol=1e-6)
+    assert closeness(plain).min() > 0 and closeness(lifted).sum() < 0.5 * closeness(plain).sum()
+
+
+def test_bad_others_settings_are_refused():
+    with pytest.raises(ValueError, match="w_others"):
+        OptimConfig(w_others=-1.0)
+    with pytest.raises(ValueError, match="others_margin"):
+        OptimConfig(others_margin=0.0)

@@ -23,6 +23,9 @@ def test_the_default_config_is_the_fast_preset_and_paper_is_the_papers_procedure
     assert fast.optim.iterations < paper.optim.iterations and fast.candidates_per_grasp == 2
     # a shorter budget takes larger steps: each grasp can still travel as far as with paper's
     assert fast.optim.lr_pose * fast.optim.iterations >= 0.8 * paper.optim.lr_pose * paper.optim.iterations
+    # the paper's energy has neither the closure nor the others term; fast adds both
+    assert (paper.optim.w_closure, paper.optim.w_others) == (0.0, 0.0)
+    assert fast.optim.w_closure > 0 and fast.optim.w_others == FAST.opt_others > 0
     # the other fields stay the config's
     custom = replace(PipelineConfig(), field_points=1000).for_preset(PAPER)
     assert custom.field_points == 1000 and custom.diffusion_steps is None
