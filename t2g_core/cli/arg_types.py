@@ -1,10 +1,11 @@
-"""argparse types that refuse bad numbers when the command line is read, before any model loads."""
+"""argparse types that refuse bad numbers and names when the command line is read, before any model loads."""
 from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
 
 from t2g_core.domain.seeds import MAX_SEED, SEED_BITS
+from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
 
 
 def int_at_least(low: int) -> Callable[[str], int]:
@@ -29,3 +30,16 @@ def seed(text: str) -> int:
     if value >= MAX_SEED:
         raise argparse.ArgumentTypeError(f"must be below 2**{SEED_BITS}, got {value}")
     return value
+
+
+def category_list(text: str) -> tuple[str, ...]:
+    """A type: comma-separated category keys ("bottle,mug"), each known, in the order given."""
+    names = tuple(dict.fromkeys(n.strip() for n in text.split(",") if n.strip()))
+    unknown = [n for n in names if n not in CATEGORY_BY_KEY]
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(f"unknown categories {unknown or [text]}; choose among "
+                                         f"{', '.join(CATEGORY_BY_KEY)}")
+    return names
+
+
+category_list.__name__ = "category list"

@@ -16,7 +16,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     build = sub.add_parser("build", help="procedural objects + synthesised grasps -> DIR (resumable)")
     build.add_argument("--preset", choices=tuple(PRESETS), default="tiny",
-                       help="tiny: 4 categories, ~2 min; default: the training set, 12 categories (~1.5-2 h on 2 idle cores)")
+                       help="tiny: 4 categories, ~2 min; default: the training set, 12 categories (~1.5-2 h on 2 "
+                            "idle cores); objects, val-objects: objects only (TextSegNet; a larger val set)")
     build.add_argument("--out", required=True, help="dataset folder (a rerun resumes it)")
     build.add_argument("--workers", type=int, default=2, help="worker processes (0 or 1: in this process)")
     build.add_argument("--seed", type=int, default=0, help="random seed of the whole build")

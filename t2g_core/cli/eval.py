@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from t2g_core.cli.arg_types import category_list
 from t2g_core.cli.output import write_json
 
 
@@ -26,6 +27,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--objects", type=int, default=None,
                    help="test objects (overrides the preset); with --segmentation: objects per category")
     p.add_argument("--unseen-objects", type=int, default=None, help="unseen objects (overrides the preset)")
+    p.add_argument("--categories", type=category_list, default=None,
+                   help="only these categories' objects, comma-separated (e.g. bottle,mug; default: all)")
     p.add_argument("--grasps", type=int, default=None, help="grasps per object (overrides the preset)")
     p.add_argument("--opt-iterations", type=int, default=None, help="optimisation iterations (default: the settings')")
     p.add_argument("--diffusion-steps", type=int, default=None, help="reverse diffusion steps (default: the settings')")
@@ -66,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
     from t2g_core.pipeline.presets import parse_presets
 
     preset = get_preset(args.preset).with_overrides(
-        max_objects=args.objects, max_unseen_objects=args.unseen_objects, grasps_per_object=args.grasps,
+        max_objects=args.objects, max_unseen_objects=args.unseen_objects, categories=args.categories,
+        grasps_per_object=args.grasps,
         opt_iterations=args.opt_iterations, diffusion_steps=args.diffusion_steps, guidance=args.guidance,
         candidates_per_grasp=args.candidates_per_grasp)
     data = preset_data_dir(preset, args.data, progress=not args.no_progress)

@@ -50,6 +50,13 @@ PRESETS: dict[str, BuildPreset] = {
         "objects", tuple(c.key for c in seen_categories()), tuple(c.key for c in unseen_categories()),
         {"train": 100, "val": 5, "test": 10, "unseen": 10}, grasps_per_part=0,
     ),
+    # Objects only, val split only: a larger val set for choosing the pipeline's settings on (its
+    # instances start with the default build's val objects; `t2g eval --split val` needs no grasps
+    # for the model rows).
+    "val-objects": BuildPreset(
+        "val-objects", tuple(c.key for c in seen_categories()), (),
+        {"train": 0, "val": 24, "test": 0, "unseen": 0}, grasps_per_part=0,
+    ),
     # The sizes and budgets of the build the first shipped grasp checkpoints were trained on
     # (MODEL_CARD.md), made with the current generators and filters.
     "small": BuildPreset(

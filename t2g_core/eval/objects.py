@@ -59,13 +59,17 @@ def spread_indices(categories: np.ndarray, limit: int | None) -> np.ndarray:
     return np.asarray(order[:limit] if limit is not None else order, dtype=np.int64)
 
 
-def load_objects(data_dir: str | os.PathLike, split: str, limit: int | None = None) -> list[EvalObject]:
-    """Up to ``limit`` objects of ``split`` (see ``spread_indices``), with their meshes and grasps."""
+def load_objects(data_dir: str | os.PathLike, split: str, limit: int | None = None,
+                 categories: tuple[str, ...] | None = None) -> list[EvalObject]:
+    """Up to ``limit`` objects of ``split`` (see ``spread_indices``), with their meshes and grasps;
+    with ``categories``, only those categories' objects."""
     data_dir = Path(data_dir)
     data = SplitData.load(data_dir, split)
     a = data.a
     out = []
-    for o in spread_indices(a["obj_category"], limit):
+    chosen = np.flatnonzero(np.isin(a["obj_category"].astype(str), categories)) if categories else None
+    picks = spread_indices(a["obj_category"] if chosen is None else a["obj_category"][chosen], limit)
+    for o in (picks if chosen is None else chosen[picks]):
         obj_id = str(a["obj_ids"][o])
         path = data_dir / "meshes" / f"{obj_id}.npz"
         if not path.is_file():

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, replace
 
+from t2g_core.domain import taxonomy
 from t2g_core.errors import InputError, choose
 from t2g_core.eval.rows import ROWS
 from t2g_core.models.diffusion.sampler import check_guidance
@@ -13,7 +14,8 @@ class EvalPreset:
     """What one evaluation covers.
 
     max_objects / max_unseen_objects: test / unseen objects evaluated (None:
-    all), picked round-robin over categories. grasps_per_object: grasps made
+    all), picked round-robin over categories. categories: only the objects of
+    these categories (taxonomy keys; None: all). grasps_per_object: grasps made
     per object, the prompts cycling over its parts. rows: the rows computed.
     diffusion_steps / opt_iterations: None keeps the pipeline's defaults
     (T = 100, 200 iterations); guidance: None keeps the diffusion checkpoint's;
@@ -29,6 +31,7 @@ class EvalPreset:
     name: str
     max_objects: int | None = None
     max_unseen_objects: int | None = None
+    categories: tuple[str, ...] | None = None
     grasps_per_object: int = 20
     rows: tuple[str, ...] = ROWS
     diffusion_steps: int | None = None
@@ -48,6 +51,9 @@ class EvalPreset:
                 raise InputError(f"{name} must be positive (or unset), got {value}")
         if self.guidance is not None:
             check_guidance(self.guidance)
+        unknown = sorted(set(self.categories or ()) - set(taxonomy.CATEGORY_BY_KEY))
+        if unknown or self.categories == ():
+            raise InputError(f"unknown categories {unknown}; choose among {', '.join(taxonomy.CATEGORY_BY_KEY)}")
         if self.grasps_per_object < 1 or self.input_points < 100 or self.picture_objects < 0:
             raise InputError("grasps_per_object must be >= 1, input_points >= 100 and picture_objects >= 0")
 

@@ -138,7 +138,7 @@ def run_eval(
     if unknown or not wanted:
         raise InputError(f"unknown rows {unknown}; choose among {', '.join(ROWS)}")
     limits = {"test": cfg.max_objects, "unseen": cfg.max_unseen_objects}
-    splits = {s: load_objects(data, split if s == "test" else s, limits[s])
+    splits = {s: load_objects(data, split if s == "test" else s, limits[s], cfg.categories)
               for s in sorted({ROW_SPECS[r].split for r in wanted})}
     needs_models = any(ROW_SPECS[r].source == "model" for r in wanted)
     folder = checkpoint_dir(checkpoints) if needs_models else None
@@ -182,7 +182,9 @@ def run_eval(
                 per, info, shown = _model_row(pipe, spec, presets[preset_name], objects, cfg, seed, picture_ids,
                                               cache, bar, skip)
             if not objects:
-                notes[name] = f"the {spec.split} split of {data} has no objects"
+                read = split if spec.split == "test" else spec.split  # the split the test rows read
+                of = f" of the categories {', '.join(cfg.categories)}" if cfg.categories else ""
+                notes[name] = f"the {read} split of {data} has no objects{of}"
             result_rows[name] = row_of(per, info.get("grasps_requested"))
             examples[name] = shown
             if name in pictured:

@@ -105,3 +105,27 @@ def test_prompt_styles_are_deterministic_per_seed(mug):
         assert requests.prompt_for(mug, 1, style, 3, "test") == requests.prompt_for(mug, 1, style, 3, "test")
     with pytest.raises(InputError, match="prompt style"):
         requests.prompt_for(mug, 1, "poetry", 3, "test")
+
+
+def test_objects_of_named_categories_only(seg_data):
+    every = load_objects(seg_data, "test")
+    assert {o.category for o in every} == {"mug", "knife"}
+    knives = load_objects(seg_data, "test", categories=("knife",))
+    assert [o.category for o in knives] == ["knife"] and knives[0].obj_id == next(
+        o.obj_id for o in every if o.category == "knife")
+    assert load_objects(seg_data, "test", categories=("bottle",)) == []
+    assert [o.category for o in load_objects(seg_data, "test", 1, ("knife", "mug"))] == ["mug"]
+
+
+def test_unknown_categories_are_refused_before_anything_loads():
+    import argparse
+
+    from t2g_core.cli.arg_types import category_list
+    from t2g_core.eval import get_preset
+
+    assert category_list(" bottle, mug,bottle") == ("bottle", "mug")
+    with pytest.raises(argparse.ArgumentTypeError, match="unknown categories.*choose among mug"):
+        category_list("mug,teapot")
+    with pytest.raises(InputError, match="unknown categories"):
+        get_preset("quick").with_overrides(categories=("teapot",))
+    assert get_preset("quick").with_overrides(categories=("mug",)).categories == ("mug",)
