@@ -52,7 +52,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     seg = p.add_argument_group(
         "segmentation", "--segmentation evaluates TextSegNet alone instead of the tables: mean IoU of the named "
         "part with template prompts, held-out phrasings, partial and rotated clouds (uses --data, "
-        "--checkpoints, --objects, --seed, --json, --markdown, --no-progress)")
+        "--checkpoints, --objects, --categories, --seed, --json, --markdown, --no-progress)")
     seg.add_argument("--segmentation", action="store_true", help="TextSegNet part IoU instead of the tables")
     p.add_argument("--split", choices=("test", "val", "unseen"), default="test",
                    help="objects evaluated: test (default) or val (to choose settings on) for the tables' test "
@@ -117,8 +117,8 @@ def run_segmentation(args: argparse.Namespace) -> int:
     data = resolve_data_dir(args.data)
     split = SplitData.load(data, args.split)
     model, text_encoder, ckpt = load_segnet(args.checkpoints)
-    result = evaluate_segmentation(model, text_encoder, split, max_per_category=args.objects, seed=args.seed,
-                                   progress=not args.no_progress)
+    result = evaluate_segmentation(model, text_encoder, split, max_per_category=args.objects,
+                                   categories=args.categories, seed=args.seed, progress=not args.no_progress)
     manifest = read_manifest(data)
     notes = {}
     if trained_on(ckpt, manifest) is False:
@@ -128,6 +128,7 @@ def run_segmentation(args: argparse.Namespace) -> int:
         "data": {"dir": str(data), "hash": manifest.get("hash"), "preset": manifest.get("preset")},
         "checkpoint": {k: ckpt.get(k) for k in ("path", "dataset_hash", "dataset_build_key", "epoch", "metrics")},
         "max_per_category": args.objects,
+        "categories": args.categories,
         "notes": notes,
         "wall_s": round(time.perf_counter() - start, 2),
         "torch_threads": torch.get_num_threads(),

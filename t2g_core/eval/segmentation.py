@@ -68,14 +68,14 @@ def mask_iou(pred: np.ndarray, truth: np.ndarray) -> np.ndarray:
     return np.where(union > 0, inter / np.maximum(union, 1), 1.0)
 
 
-def first_per_category(categories: np.ndarray, limit: int | None) -> np.ndarray:
-    """Indices (sorted) of the first ``limit`` objects of each category (None: all)."""
+def first_per_category(categories: np.ndarray, limit: int | None,
+                       only: tuple[str, ...] | None = None) -> np.ndarray:
+    """Indices (sorted) of the first ``limit`` objects of each category (None: all); with ``only``, of
+    those categories alone."""
     cats = np.asarray(categories).astype(str)
-    if limit is None:
-        return np.arange(len(cats))
-    if limit < 1:
+    if limit is not None and limit < 1:
         raise InputError(f"objects per category must be >= 1, got {limit}")
-    keep = [np.flatnonzero(cats == c)[:limit] for c in dict.fromkeys(cats.tolist())]
+    keep = [np.flatnonzero(cats == c)[:limit] for c in dict.fromkeys(cats.tolist()) if not only or c in only]
     return np.sort(np.concatenate(keep)) if keep else np.zeros(0, np.int64)
 
 
@@ -104,13 +104,14 @@ def evaluate_segmentation(
     *,
     conditions: tuple[str, ...] = tuple(CONDITIONS),
     max_per_category: int | None = None,
+    categories: tuple[str, ...] | None = None,
     seed: int = 0,
     progress: bool = True,
 ) -> dict:
     """Mean IoU of the named part per condition for a TextSegNet (``model``, ``text_encoder``) on ``split``.
 
     conditions: names in ``CONDITIONS``. max_per_category: the first N
-    objects of each category (None: all). Returns plain data:
+    objects of each category (None: all); categories: only these categories' objects (None: all). Returns plain data:
     ``{"split", "seed", "threshold", "iou_points", "objects": [obj_id],
     "conditions": {COND: {"mean_iou", "std_iou", "n", "skipped", "target"}},
     "per_category": {CATEGORY: {COND: {"mean_iou", "std_iou", "n"}}},
@@ -121,7 +122,7 @@ def evaluate_segmentation(
     if unknown or not conditions:
         raise InputError(f"unknown conditions {unknown}; choose among {', '.join(CONDITIONS)}")
     a = split.a
-    chosen = first_per_category(a["obj_category"], max_per_category)
+    chosen = first_per_category(a["obj_category"], max_per_category, categories)
     num_points = int(model.cfg.condition.num_points)
     views = {c: ViewOptions(num_points=num_points, rotate=CONDITIONS[c].rotate,
                             partial_prob=1.0 if CONDITIONS[c].partial else 0.0) for c in conditions}

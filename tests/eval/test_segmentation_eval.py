@@ -130,6 +130,10 @@ def test_per_category_cap_and_determinism():
     runs = [evaluate_segmentation(OracleSegNet(), PartIndexEncoder(), split, max_per_category=1, seed=3,
                                   conditions=("partial",), progress=False) for _ in range(2)]
     assert runs[0] == runs[1] and runs[0]["objects"] == ["mug_0", "knife_1"]
+    np.testing.assert_array_equal(first_per_category(split.a["obj_category"], None, ("knife",)), [1, 3])
+    knives = evaluate_segmentation(OracleSegNet(), PartIndexEncoder(), split, categories=("knife",),
+                                   conditions=("template",), progress=False)
+    assert knives["objects"] == ["knife_1", "knife_3"] and set(knives["per_category"]) == {"knife"}
 
 
 def test_cli_writes_json_and_markdown(seg_data, checkpoints, tmp_path, capsys):
