@@ -159,7 +159,8 @@ class _SurfaceTerms(torch.autograd.Function):
     (squared depths summed over the vertices), others (G,) m (summed closeness within the margin to
     the other parts; zeros unless ``cfg.w_others``), max_depth (G,) m (not differentiated). The SDF
     is looked up at every vertex, the distance to the named part only at the tip sets (the one term
-    that reads it), the distance to the other parts at every vertex when the others term is on. Gradients equal autograd's through ``ObjectField.query`` (tests/perf_checks).
+    that reads it), the distance to the other parts at every vertex when the others term is on.
+    Gradients equal autograd's through ``ObjectField.query`` (tests/perf_checks).
     """
 
     @staticmethod
@@ -171,7 +172,7 @@ class _SurfaceTerms(torch.autograd.Function):
         others = part and cfg.w_others > 0
         # (C, G, V), (C, 3, G, V): sdf, and the distance to the other parts when that term is on
         values, grads = obj.values_and_gradients(xyz, (SDF, REST) if others else (SDF,), gradient=need)
-        sdf, sdf_grad = values[:1], None if grads is None else grads[:1]
+        sdf, sdf_grad = values[:1], (None if grads is None else grads[:1])
         at_sdf = sdf[0].index_select(1, flat).view(g, 5, k)                       # sdf at the tip sets
         if others:
             closeness = (cfg.others_margin - values[1]).clamp_min(0.0)            # (G, V) m
