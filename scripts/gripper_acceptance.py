@@ -42,9 +42,7 @@ def main() -> int:
     args = ap.parse_args()
     gripper = GripperConfig(max_width=args.gripper_max_width)
     start = time.perf_counter()
-    objects = load_objects(resolve_data_dir(args.data), args.split, args.objects)
-    if args.categories:
-        objects = [o for o in objects if o.category in args.categories]
+    objects = load_objects(resolve_data_dir(args.data), args.split, args.objects, args.categories)
     pipe = Text2Grasp.from_pretrained()
     rows = []
     statuses: dict[str, int] = defaultdict(int)

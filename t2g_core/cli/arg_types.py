@@ -37,8 +37,8 @@ def category_list(text: str) -> tuple[str, ...]:
     names = tuple(dict.fromkeys(n.strip() for n in text.split(",") if n.strip()))
     unknown = [n for n in names if n not in CATEGORY_BY_KEY]
     if unknown or not names:
-        raise argparse.ArgumentTypeError(f"unknown categories {unknown or [text]}; choose among "
-                                         f"{', '.join(CATEGORY_BY_KEY)}")
+        raise argparse.ArgumentTypeError(f"name at least one known category (unknown: {unknown}); choose "
+                                         f"among {', '.join(CATEGORY_BY_KEY)}")
     return names
 
 

@@ -9,12 +9,14 @@ Energy per grasp (all distances in metres):
   by ``lambda_part`` and the rest by ``lambda_rest`` (``lambda_rest`` <
   ``lambda_part``, so fingers settle on the part the prompt names);
 - penetration: squared depth of hand vertices inside the object field;
-- others (not in the paper; 0 by default): how far the skin comes within
+- others (not in the paper; 0 by default; ``finger_part`` only, the one mode
+  that knows the named part): how far the skin comes within
   ``others_margin`` of the points of the object's other parts, summed over
   the vertices: on a short part between two others (a bottle's neck under
   its cap) the fingertips alone can reach the part while the rest of the
   finger holds its neighbour, and the grasp's contacts then name the neighbour;
-- joint limits and self-collision from the hand model.
+- joint limits and self-collision from the hand model;
+- closure (not in the paper; 0 by default): force closure of the fingers in use.
 Adamax over pose, shape and translation with their own learning rates (the
 paper's 1e-2, 1e-5, 1e-4), written out over one packed (G, 61) parameter
 tensor with preallocated moments (the same updates as ``torch.optim.Adamax``).
@@ -152,7 +154,7 @@ def closure(vertices: torch.Tensor, tips: torch.Tensor, use: torch.Tensor, obj: 
 
 
 class _SurfaceTerms(torch.autograd.Function):
-    """Contact and penetration terms from the field's lookups, with a written-out backward pass.
+    """Contact, penetration and others terms from the field's lookups, with a written-out backward pass.
 
     xyz (3, G, V) hand vertices (coordinate first), tips (5, K) vertex ids, weight (G, 5) of each
     finger's tip distance -> contact (G,) m (weighted closest-tip distances), penetration (G,) m^2

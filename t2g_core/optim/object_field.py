@@ -153,7 +153,8 @@ def build_object_field(
 ) -> ObjectField:
     """Build the field of a cloud (N, 3) m; ``part_mask`` (N,) bool marks the named part.
 
-    Without a mask (or an empty one) the part channel equals the whole object.
+    Without a mask (or an empty one, or one of every point) the part channel equals the whole
+    object and the rest channel is 1 m everywhere (no other part).
     """
     pts = np.asarray(points, dtype=np.float64)
     lo = pts.min(0) - padding
@@ -170,7 +171,9 @@ def build_object_field(
         d_all = np.minimum(d_part, d_rest)  # the nearest point is the nearer of the two nearest: one query saved
     else:
         d_all, _ = tree.query(centres, workers=-1)
-        d_part, d_rest = d_all, (d_all if not mask.any() else np.full_like(d_all, 1.0))
+        # one channel is the whole object; the other part is nowhere (1 m away), so a term that
+        # keeps the hand off it does nothing
+        d_part, d_rest = d_all, np.full_like(d_all, 1.0)
     sdf = np.where(_inside(pts, tree, d_all, lo, hi, resolution).reshape(-1), -d_all, d_all - point_radius)
 
     grid = np.stack([sdf, d_part, d_rest]).reshape(1, 3, resolution, resolution, resolution)

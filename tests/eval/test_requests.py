@@ -117,15 +117,18 @@ def test_objects_of_named_categories_only(seg_data):
     assert [o.category for o in load_objects(seg_data, "test", 1, ("knife", "mug"))] == ["mug"]
 
 
-def test_unknown_categories_are_refused_before_anything_loads():
+def test_unknown_or_no_categories_are_refused():
     import argparse
 
     from t2g_core.cli.arg_types import category_list
     from t2g_core.eval import get_preset
 
     assert category_list(" bottle, mug,bottle") == ("bottle", "mug")
-    with pytest.raises(argparse.ArgumentTypeError, match="unknown categories.*choose among mug"):
+    with pytest.raises(argparse.ArgumentTypeError, match=r"unknown: \['teapot'\]\); choose among mug"):
         category_list("mug,teapot")
-    with pytest.raises(InputError, match="unknown categories"):
-        get_preset("quick").with_overrides(categories=("teapot",))
-    assert get_preset("quick").with_overrides(categories=("mug",)).categories == ("mug",)
+    with pytest.raises(argparse.ArgumentTypeError, match="name at least one known category"):
+        category_list(" , ")
+    for bad in (("teapot",), [], ()):
+        with pytest.raises(InputError, match="name at least one known category"):
+            get_preset("quick").with_overrides(categories=bad)
+    assert get_preset("quick").with_overrides(categories=["mug"]).categories == ("mug",)

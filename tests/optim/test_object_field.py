@@ -27,6 +27,10 @@ def test_part_and_rest_channels_follow_the_mask():
     v = f.query(q).numpy()
     assert v[0, PART] < 0.025 and v[0, REST] > 0.05
     assert v[1, REST] < 0.025 and v[1, PART] > 0.05
+    # no other part: the part channel is the whole object and the rest channel far everywhere
+    for whole in (np.zeros(len(pts), bool), np.ones(len(pts), bool), None):
+        w = build_object_field(pts, whole, resolution=48).query(q).numpy()
+        assert np.allclose(w[:, PART], w[:, SDF] + 0.002, atol=1e-5) and np.allclose(w[:, REST], 1.0)
 
 
 def test_gradient_points_away_from_the_surface_and_outside_grid_grows():

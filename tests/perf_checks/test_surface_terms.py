@@ -25,7 +25,7 @@ def _reference(skin, pose, betas, transl, fingers, field, cfg):
 
 
 @pytest.mark.parametrize("mode, w_others", [("global", 0.0), ("finger", 0.0), ("finger_part", 0.0),
-                                             ("finger_part", 20.0)])
+                                             ("finger_part", 20.0), ("finger", 20.0)])
 def test_terms_and_gradients_equal_autograd(openhand, rng, mode, w_others):
     skin = VertexSubset(openhand, spread_vertex_ids(openhand, 300))
     pts = np.random.default_rng(1).normal(size=(2000, 3)) * [0.03, 0.03, 0.06]
@@ -40,15 +40,16 @@ def test_terms_and_gradients_equal_autograd(openhand, rng, mode, w_others):
     leaves = [x.clone().requires_grad_(True) for x in (pose, betas, transl)]
     ref = _reference(skin, *leaves, fingers, field, cfg)
     assert ref[1].min() < ref[1].max() and ref[1].max() > 0  # penetrating and free grasps
+    others_on = w_others > 0 and mode == "finger_part"  # the term needs the named part
     if w_others:
         assert ref[3].max() > 0  # skin near the other part: the term and its gradient are not all zero
-    weights = (3.0, 1e3, 0.0, 2.0 if w_others else 0.0)
+    weights = (3.0, 1e3, 0.0, 2.0 if others_on else 0.0)
     grads = torch.autograd.grad(sum(w * r.sum() for w, r in zip(weights, ref)), leaves)
 
     leaves2 = [x.clone().requires_grad_(True) for x in (pose, betas, transl)]
     terms = energy(skin, *leaves2, fingers, field, cfg, pose)
     got = [terms[k] for k in ("contact", "penetration", "max_depth", "others")]
-    for g, want in zip(got, ref if w_others else (*ref[:3], torch.zeros_like(ref[3]))):
+    for g, want in zip(got, ref if others_on else (*ref[:3], torch.zeros_like(ref[3]))):
         assert torch.allclose(g, want.detach(), rtol=1e-5, atol=1e-7)
     fast = torch.autograd.grad(sum(w * g.sum() for w, g in zip(weights, got) if w), leaves2)
     for f, r in zip(fast, grads):
