@@ -5,7 +5,9 @@ import argparse
 from collections.abc import Callable
 
 from t2g_core.domain.seeds import MAX_SEED, SEED_BITS
-from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
+from t2g_core.domain.name_lists import split_names
+from t2g_core.domain.taxonomy import check_categories
+from t2g_core.errors import InputError
 
 
 def int_at_least(low: int) -> Callable[[str], int]:
@@ -34,12 +36,10 @@ def seed(text: str) -> int:
 
 def category_list(text: str) -> tuple[str, ...]:
     """A type: comma-separated category keys ("bottle,mug"), each known, in the order given."""
-    names = tuple(dict.fromkeys(n.strip() for n in text.split(",") if n.strip()))
-    unknown = [n for n in names if n not in CATEGORY_BY_KEY]
-    if unknown or not names:
-        raise argparse.ArgumentTypeError(f"name at least one known category (unknown: {unknown}); choose "
-                                         f"among {', '.join(CATEGORY_BY_KEY)}")
-    return names
+    try:
+        return check_categories(split_names(text))
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 category_list.__name__ = "category list"

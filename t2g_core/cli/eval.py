@@ -8,6 +8,7 @@ from pathlib import Path
 
 from t2g_core.cli.arg_types import category_list
 from t2g_core.cli.output import write_json
+from t2g_core.domain.name_lists import split_names
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -77,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
     result = run_eval(data, preset=preset, rows=parse_rows(args.rows), checkpoints=args.checkpoints,
                       seed=args.seed, hand=args.hand, mano_path=args.mano_path, progress=not args.no_progress,
                       split=args.split, settings=parse_presets(args.settings),
-                      skip=tuple(x.strip() for x in (args.skip or "").split(",") if x.strip()))
+                      skip=split_names(args.skip))
     payload = result.to_json()
     if args.picture:
         payload["meta"]["pictures"] = [str(p) for p in render_pictures(result, args.picture)]

@@ -67,9 +67,9 @@ def load_objects(data_dir: str | os.PathLike, split: str, limit: int | None = No
     data = SplitData.load(data_dir, split)
     a = data.a
     out = []
-    chosen = np.flatnonzero(np.isin(a["obj_category"].astype(str), categories)) if categories else None
-    picks = spread_indices(a["obj_category"] if chosen is None else a["obj_category"][chosen], limit)
-    for o in (picks if chosen is None else chosen[picks]):
+    cats = a["obj_category"].astype(str)
+    pool = np.flatnonzero(np.isin(cats, categories)) if categories else np.arange(len(cats))
+    for o in pool[spread_indices(cats[pool], limit)]:
         obj_id = str(a["obj_ids"][o])
         path = data_dir / "meshes" / f"{obj_id}.npz"
         if not path.is_file():

@@ -52,11 +52,7 @@ class EvalPreset:
         if self.guidance is not None:
             check_guidance(self.guidance)
         if self.categories is not None:
-            object.__setattr__(self, "categories", tuple(self.categories))
-            unknown = sorted(set(self.categories) - set(taxonomy.CATEGORY_BY_KEY))
-            if unknown or not self.categories:
-                raise InputError(f"name at least one known category (unknown: {unknown}); choose among "
-                                 f"{', '.join(taxonomy.CATEGORY_BY_KEY)}")
+            object.__setattr__(self, "categories", taxonomy.check_categories(self.categories))
         if self.grasps_per_object < 1 or self.input_points < 100 or self.picture_objects < 0:
             raise InputError("grasps_per_object must be >= 1, input_points >= 100 and picture_objects >= 0")
 

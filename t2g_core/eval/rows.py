@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from t2g_core.domain.name_lists import split_names
 from t2g_core.errors import InputError
 from t2g_core.optim.contact_opt import OPT_MODES
 
@@ -78,7 +79,7 @@ def parse_rows(text: str | None) -> tuple[str, ...]:
     """Row names from a comma-separated list (None or "" means all), in ``ROWS`` order."""
     if not text:
         return ROWS
-    wanted = [r.strip() for r in text.split(",") if r.strip()]
+    wanted = split_names(text)
     unknown = [r for r in wanted if r not in ROW_SPECS]
     if unknown or not wanted:
         raise InputError(f"unknown rows {unknown}; choose among {', '.join(ROWS)}")

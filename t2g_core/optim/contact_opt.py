@@ -176,11 +176,11 @@ class _SurfaceTerms(torch.autograd.Function):
         values, grads = obj.values_and_gradients(xyz, (SDF, REST) if others else (SDF,), gradient=need)
         sdf, sdf_grad = values[:1], (None if grads is None else grads[:1])
         at_sdf = sdf[0].index_select(1, flat).view(g, 5, k)                       # sdf at the tip sets
+        rest_grad, others_sum = None, sdf.new_zeros(g)  # off: no per-vertex work for the term
         if others:
             closeness = (cfg.others_margin - values[1]).clamp_min(0.0)            # (G, V) m
             rest_grad = None if grads is None else grads[1] * (closeness > 0)     # (3, G, V)
-        else:
-            closeness, rest_grad = torch.zeros_like(sdf[0]), None
+            others_sum = closeness.sum(1)
         part_grad = None
         if part:
             at_part, part_grad = obj.values_and_gradients(xyz.index_select(2, flat), (PART,), gradient=need)
@@ -194,7 +194,7 @@ class _SurfaceTerms(torch.autograd.Function):
         sign = at_sdf.gather(-1, pick.unsqueeze(-1)).squeeze(-1).sign()
         ctx.save_for_backward(sdf_grad, part_grad, rest_grad, depth, tips, pick, sign, weight)
         ctx.pulls = (cfg.lambda_part, cfg.lambda_rest if part else 1.0)  # weights of d_part and |sdf| in d
-        return (tip_dist * weight).sum(1), depth.square().sum(1), closeness.sum(1), depth.amax(1)
+        return (tip_dist * weight).sum(1), depth.square().sum(1), others_sum, depth.amax(1)
 
     @staticmethod
     @torch.autograd.function.once_differentiable

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
+from t2g_core.domain.name_lists import split_names
 from t2g_core.errors import InputError, choose
 
 
@@ -65,7 +66,7 @@ def get_preset(name: str | SettingsPreset) -> SettingsPreset:
 
 def parse_presets(text: str) -> tuple[str, ...]:
     """Preset names from a comma-separated list ("fast,paper"), each checked, in the order given."""
-    names = tuple(dict.fromkeys(n.strip() for n in str(text).split(",") if n.strip()))
+    names = split_names(text)
     if not names:
         raise InputError(f"name at least one settings preset ({', '.join(PRESETS)})")
     return tuple(get_preset(n).name for n in names)
