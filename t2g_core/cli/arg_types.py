@@ -5,8 +5,7 @@ import argparse
 from collections.abc import Callable
 
 from t2g_core.domain.seeds import MAX_SEED, SEED_BITS
-from t2g_core.domain.name_lists import split_names
-from t2g_core.domain.taxonomy import check_categories
+from t2g_core.domain.name_lists import check_categories, split_names
 from t2g_core.errors import InputError
 
 

@@ -8,8 +8,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from t2g_core.errors import InputError
-
 
 @dataclass(frozen=True)
 class Category:
@@ -85,17 +83,6 @@ def seen_categories() -> tuple[Category, ...]:
 def unseen_categories() -> tuple[Category, ...]:
     """Categories held out from training entirely (generalisation test)."""
     return tuple(c for c in CATEGORIES if c.unseen)
-
-
-def check_categories(names) -> tuple[str, ...]:
-    """``names`` (category keys) as a tuple, each known; InputError naming the choices when one is
-    not, or when there are none."""
-    names = tuple(names)
-    unknown = sorted(set(names) - set(CATEGORY_BY_KEY))
-    if unknown or not names:
-        raise InputError(f"name at least one known category (unknown: {unknown}); choose among "
-                         f"{', '.join(CATEGORY_BY_KEY)}")
-    return names
 
 
 def template_prompt(category: str, part: str) -> str:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, replace
 
-from t2g_core.domain import taxonomy
+from t2g_core.domain.name_lists import check_categories
 from t2g_core.errors import InputError, choose
 from t2g_core.eval.rows import ROWS
 from t2g_core.models.diffusion.sampler import check_guidance
@@ -52,7 +52,7 @@ class EvalPreset:
         if self.guidance is not None:
             check_guidance(self.guidance)
         if self.categories is not None:
-            object.__setattr__(self, "categories", taxonomy.check_categories(self.categories))
+            object.__setattr__(self, "categories", check_categories(self.categories))
         if self.grasps_per_object < 1 or self.input_points < 100 or self.picture_objects < 0:
             raise InputError("grasps_per_object must be >= 1, input_points >= 100 and picture_objects >= 0")
 
