@@ -158,6 +158,18 @@ def test_every_bottle_neck_is_a_finger_tall_and_steps_in_under_its_cap(family):
         assert np.ptp(neck[:, 2]) >= 0.018 - 1e-3, (family, seed, np.ptp(neck[:, 2]))
 
 
+def test_a_penlight_shows_which_end_is_its_head():
+    # A slim barrel with like ends gives a depth cloud two like ends: the bezel and the tail clip tell them apart.
+    for seed in SEEDS:
+        pm = generate_object("flashlight", seed, "penlight")
+        radius = lambda v: np.hypot(v[:, 0], v[:, 1])  # noqa: E731
+        head, body = part_vertices(pm, "head"), part_vertices(pm, "body")
+        barrel_r = np.median(radius(body))
+        assert radius(head).max() >= 1.1 * barrel_r - 1e-4, (seed, radius(head).max(), barrel_r)
+        clip = body[radius(body) > barrel_r + 1e-3]
+        assert len(clip) and clip[:, 2].max() < 0.5 * np.ptp(pm.vertices[:, 2]), seed  # at the tail half
+
+
 FAMILY_CASES = [(c, f) for c in list_categories() for f in object_spec(c).families]
 
 
