@@ -3,8 +3,10 @@
 One grid per request, three channels, all in metres:
 0. signed distance to the object (negative inside): each point is a small
    sphere of radius ``point_radius``, and the interior of closed shells
-   (found by filling the voxelised cloud) counts as inside, so thin parts and
-   solid bodies both repel the hand;
+   (found by filling the voxelised cloud) counts as inside, as do grid points
+   with cloud points on both sides of the surface at their nearest point
+   (handles, walls and blades too thin for the filled voxels to have an
+   interior), so thin parts and solid bodies both repel the hand;
 1. distance to the points of the named part (from the segmenter's mask);
 2. distance to the remaining points.
 Queries interpolate trilinearly (the values of ``torch.nn.functional.grid_sample``
@@ -27,6 +29,10 @@ from scipy import ndimage
 from scipy.spatial import cKDTree
 
 SDF, PART, REST = 0, 1, 2
+# A grid point within SHEET_BAND_M of the cloud lies inside a thin part when at least SHEET_SHARE of
+# its SHEET_NEIGHBOURS nearest points lie on either side of the surface at the nearest one. The band
+# keeps a finger's room (a mug handle's opening of 2 cm and more) outside.
+SHEET_BAND_M, SHEET_SHARE, SHEET_NEIGHBOURS = 0.008, 0.15, 16
 
 
 @dataclass
@@ -174,7 +180,8 @@ def build_object_field(
         # one channel is the whole object; the other part is nowhere (1 m away), so a term that
         # keeps the hand off it does nothing
         d_part, d_rest = d_all, np.full_like(d_all, 1.0)
-    sdf = np.where(_inside(pts, tree, d_all, lo, hi, resolution).reshape(-1), -d_all, d_all - point_radius)
+    inside = _inside(pts, tree, d_all, lo, hi, resolution).reshape(-1) | _between_sheets(pts, tree, centres, d_all)
+    sdf = np.where(inside, -d_all, d_all - point_radius)
 
     grid = np.stack([sdf, d_part, d_rest]).reshape(1, 3, resolution, resolution, resolution)
     return ObjectField(
@@ -202,3 +209,24 @@ def _inside(pts, tree, d_all, lo, hi, resolution) -> np.ndarray:
     to_interior = ndimage.distance_transform_edt(~interior)
     to_exterior = ndimage.distance_transform_edt(filled)
     return interior | (shell & filled & (to_interior < to_exterior))
+
+
+def _between_sheets(pts: np.ndarray, tree: cKDTree, centres: np.ndarray, d_all: np.ndarray) -> np.ndarray:
+    """(M,) bool: grid centres (M, 3) m within ``SHEET_BAND_M`` of the cloud ``pts`` (N, 3) m whose
+    nearest points lie on both sides of the surface at the nearest one; ``d_all`` (M,) m: each
+    centre's distance to the cloud. That surface's normal is the smallest principal axis of the
+    nearest point's own neighbours, which lie on one sheet."""
+    near = np.flatnonzero(d_all < SHEET_BAND_M)
+    out = np.zeros(len(centres), bool)
+    k = min(SHEET_NEIGHBOURS, len(pts))
+    if len(near) == 0 or k < 4:
+        return out
+    _, own = tree.query(pts, k=min(8, len(pts)), workers=-1)
+    spread = pts[own] - pts[own].mean(1, keepdims=True)
+    normals = np.linalg.eigh(np.einsum("nki,nkj->nij", spread, spread))[1][:, :, 0]   # (N, 3)
+    _, nn = tree.query(centres[near], k=k, workers=-1)                                 # (C, k), nearest first
+    offset = np.einsum("cki,ci->ck", pts[nn] - centres[near, None], normals[nn[:, 0]])
+    level = 0.3 * d_all[near, None]  # clearly off the centre's level: a third of its gap to the cloud
+    share = np.minimum((offset > level).mean(1), (offset < -level).mean(1))
+    out[near] = share >= SHEET_SHARE
+    return out

@@ -1,6 +1,7 @@
 """Distance fields of a cloud: signs, distances, part channel, gradients."""
 import numpy as np
 import torch
+import trimesh
 
 from t2g_core.optim.object_field import PART, REST, SDF, build_object_field
 
@@ -40,3 +41,22 @@ def test_gradient_points_away_from_the_surface_and_outside_grid_grows():
     assert q.grad[0, 0] > 0.5
     far = f.query(torch.tensor([[0.5, 0, 0], [1.0, 0, 0]]))[:, SDF]
     assert far[1] > far[0] > 0.3
+
+
+def _surface(mesh: trimesh.Trimesh, n: int = 2048, seed: int = 0) -> np.ndarray:
+    return np.asarray(trimesh.sample.sample_surface(mesh, n, seed=seed)[0])
+
+
+def test_a_part_too_thin_to_fill_is_inside():
+    # a 1.2 cm thick handle: the voxelised shell covers it whole, so only the two-sided test finds its inside
+    bar = _surface(trimesh.creation.box(extents=(0.2, 0.03, 0.012)))
+    sdf = build_object_field(bar, resolution=48).query(torch.tensor([[0.0, 0, 0], [0.06, 0.005, 0]]))[:, SDF]
+    assert (sdf < 0).all(), sdf
+
+
+def test_a_handle_opening_and_a_cup_cavity_stay_outside():
+    ring = _surface(trimesh.creation.torus(major_radius=0.016, minor_radius=0.005))  # a 2.2 cm opening
+    assert build_object_field(ring, resolution=48).query(torch.zeros(1, 3))[0, SDF] > 0.004
+    tube = _surface(trimesh.creation.annulus(r_min=0.04, r_max=0.045, height=0.1), 4096)  # open walls
+    q = torch.tensor([[0.03, 0.0, 0.0], [0.0, -0.03, 0.02], [0.055, 0.0, 0.0]])
+    assert (build_object_field(tube, resolution=48).query(q)[:, SDF] > 0.004).all()
