@@ -49,7 +49,7 @@ from t2g_ros.callback_delay import CallbackDelay
 from t2g_ros.node_runner import node_main
 from t2g_ros.params import GRASP_NODE_NAME as NODE_NAME
 from t2g_ros.params import GRASP_PARAMS as PARAMS
-from t2g_ros.request_queue import LatestSlot, LatestWinsQueue
+from t2g_ros.request_queue import LatestSlot, LatestWinsQueue, receipt_time
 from t2g_ros.severity_log import log_at
 
 SUPERSEDED = "superseded by a newer prompt"
@@ -84,7 +84,7 @@ class GraspNode(Node):
         self.clouds: LatestSlot[PointCloud2] = LatestSlot()
         self.pubs = {o.topic: self.create_publisher(message_class(o.msgtype), o.topic, qos.output_qos(o.latched))
                      for o in OUTPUTS}
-        self._cloud_sub = self.create_subscription(PointCloud2, "object_cloud", self.clouds.put,
+        self._cloud_sub = self.create_subscription(PointCloud2, "object_cloud", self._on_cloud,
                                                    qos.CLOUD[p["cloud_qos"]])
         prompts = self.create_subscription(String, "grasp_prompt", self._on_prompt, qos.RELIABLE)
         self.add_post_set_parameters_callback(self._on_params_set)
@@ -97,9 +97,12 @@ class GraspNode(Node):
                                f"{prompts.topic_name}")
 
     # --- executor callbacks: quick, never wait for inference -----------------------------
-    def _on_prompt(self, msg: String) -> None:
+    def _on_cloud(self, msg: PointCloud2, info: dict) -> None:
+        self.clouds.put(msg, receipt_time(info))
+
+    def _on_prompt(self, msg: String, info: dict) -> None:
         self._count += 1
-        req = GraspRequest(f"{self.get_name()}-{self._count}", msg.data, time.monotonic())
+        req = GraspRequest(f"{self.get_name()}-{self._count}", msg.data, receipt_time(info))
         self._supersede(self.requests.put(req))
 
     def _on_params_set(self, changed: list[Parameter]) -> None:

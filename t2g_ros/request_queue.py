@@ -81,9 +81,10 @@ class LatestSlot(Generic[T]):
         self._received = float("-inf")
         self._closed = False
 
-    def put(self, value: T) -> None:
+    def put(self, value: T, received: float | None = None) -> None:
+        """Keep ``value``, received at the monotonic time ``received`` (default: now)."""
         with self._cond:
-            self._value, self._received = value, time.monotonic()
+            self._value, self._received = value, time.monotonic() if received is None else received
             self._cond.notify_all()
 
     def latest(self) -> tuple[T | None, float]:
@@ -107,3 +108,22 @@ class LatestSlot(Generic[T]):
         with self._cond:
             self._closed = True
             self._cond.notify_all()
+
+
+# A DDS receipt stamp further back than this is a clock step, not a late callback.
+MAX_CALLBACK_DELAY_S = 5.0
+
+
+def receipt_time(info: dict | None) -> float:
+    """When the middleware received a message, on ``time.monotonic()``'s clock (s), from the
+    ``received_timestamp`` (ns, system clock) of rclpy's message info; now when it has none.
+
+    A callback may run seconds after its message arrived (a busy executor): stamping at the
+    arrival keeps a cloud that came just before its prompt from looking older than it is.
+    """
+    stamp = 0 if info is None else int(info.get("received_timestamp", 0) or 0)
+    now = time.monotonic()
+    if stamp <= 0:
+        return now
+    late = (time.time_ns() - stamp) / 1e9
+    return now - min(max(late, 0.0), MAX_CALLBACK_DELAY_S)

@@ -4,7 +4,7 @@ import time
 
 import pytest
 
-from t2g_ros.request_queue import LatestSlot, LatestWinsQueue
+from t2g_ros.request_queue import LatestSlot, LatestWinsQueue, receipt_time
 
 
 def test_latest_wins_drops_the_oldest_pending():
@@ -67,3 +67,18 @@ def test_slot_close_wakes_waiters():
     start = time.monotonic()
     assert slot.wait_newer(start, start + 5.0) is None
     assert time.monotonic() - start < 2.0
+
+
+def test_receipt_time_is_when_the_middleware_got_the_message():
+    now = time.monotonic()
+    assert abs(receipt_time({"received_timestamp": time.time_ns() - 1_500_000_000}) - (now - 1.5)) < 0.05
+    assert abs(receipt_time(None) - now) < 0.05 and abs(receipt_time({"received_timestamp": 0}) - now) < 0.05
+    assert abs(receipt_time({"received_timestamp": time.time_ns() - 3600 * 10**9}) - (now - 5.0)) < 0.05  # clock step
+    assert abs(receipt_time({"received_timestamp": time.time_ns() + 10**9}) - now) < 0.05  # stamped ahead
+
+
+def test_a_slot_keeps_the_receipt_time_it_is_given():
+    slot = LatestSlot()
+    slot.put("cloud", received=time.monotonic() - 3.0)
+    assert slot.wait_newer(time.monotonic() - 2.0, time.monotonic() + 0.05) is None  # older than 2 s
+    assert slot.wait_newer(time.monotonic() - 4.0, time.monotonic() + 0.05) == "cloud"
