@@ -193,7 +193,8 @@ GRASP_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("cloud_qos", "sensor_data", "QoS of the object_cloud subscription (best effort or reliable)",
               choices=tuple(CLOUD), read_only=True),
     ParamSpec("max_cloud_age_s", _R.max_cloud_age_s, "a prompt uses the latest cloud if received at most this "
-              "long before the prompt, by this node's clock", bounds=(0.0, 3600.0)),
+              "long before the prompt, by this node's clock (both stamped when the middleware received "
+              "them, so a busy executor does not age the cloud)", bounds=(0.0, 3600.0)),
     ParamSpec("cloud_wait_timeout_s", _R.cloud_wait_timeout_s, "else it waits this long for the next cloud",
               bounds=(0.0, 600.0)),
     ParamSpec("default_frame_id", _R.default_frame_id, "frame_id for clouds that have none", check=_frame_id),
