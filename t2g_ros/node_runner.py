@@ -14,7 +14,8 @@ cannot load ends the process with a one-line error and exit code 2.
 
 For a node that seems stuck, ``kill -USR1 PID`` prints the stack of every
 thread to stderr (``faulthandler``) and the node goes on; a stop that takes
-longer than ``STOP_STACK_DUMP_S`` prints them by itself.
+longer than ``STOP_STACK_DUMP_S`` prints them by itself, and so does a crash
+(a segmentation fault in the middleware).
 """
 from __future__ import annotations
 
@@ -53,6 +54,7 @@ def parse_cli(prog: str, description: str, epilog: str, args: Sequence[str] | No
 
 def run_nodes(factories: Sequence[Callable[[], Node]], argv: list[str]) -> int:
     """Create the nodes (in order) after ``rclpy.init(args=argv)`` and spin them until shutdown."""
+    faulthandler.enable(all_threads=True)  # a crash in rcl prints every thread's stack to stderr
     faulthandler.register(signal.SIGUSR1, all_threads=True)
     rclpy.init(args=argv)
     nodes: list[Node] = []
