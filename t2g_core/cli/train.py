@@ -49,6 +49,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="share of personalised prompts for 'mixed'")
     p.add_argument("--prompt-pool", type=int, default=VIEW.prompt_pool,
                    help="train phrasings per (category, part) for personalised prompts (0 = all)")
+    p.add_argument("--text-augment", type=float, default=VIEW.text_augment,
+                   help="share of prompts rewritten with a generic object noun or a clause naming no part "
+                   f"(default {VIEW.text_augment})")
     camera = ", ".join(f"{k}={v}" for k, v in DEPTH_CAMERA.items())
     p.add_argument("--depth-camera", action="store_true",
                    help=f"depth-camera artefacts on partial views ({camera}); the flags below override them")
@@ -100,7 +103,8 @@ def run(args: argparse.Namespace) -> int:
         lr=args.lr, lr_schedule=args.lr_schedule, min_lr=args.min_lr, ema=args.ema, device=args.device,
         resume=args.resume, init=args.init, seed=args.seed, workers=args.workers,
         view=ViewOptions(rotate=args.rotate, partial_prob=args.partial_prob, text_style=args.text_style,
-                         personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool, **artefacts),
+                         personalised_ratio=args.personalised_ratio, prompt_pool=args.prompt_pool,
+                         text_augment=args.text_augment, **artefacts),
         grasps_per_cloud=args.grasps_per_cloud, joint_loss_weight=args.joint_loss_weight,
         text_dropout=args.text_dropout, dice_weight=args.dice_weight,
         text_encoder=args.text_encoder,

@@ -124,13 +124,20 @@ def sample_text(category: str, part: str, opts: ViewOptions, rng: np.random.Gene
         opts.text_style == "mixed" and rng.random() < opts.personalised_ratio
     )
     if not personalised:
-        return taxonomy.template_prompt(category, part)
-    if opts.prompt_pool == 0:
+        prompt = taxonomy.template_prompt(category, part)
+    elif opts.prompt_pool == 0:
         from t2g_core.text.paraphrase import sample_prompt
 
-        return sample_prompt(category, part, style="personalised", rng=rng)
-    pool = _phrasings(category, part, opts.prompt_pool)
-    return pool[int(rng.integers(len(pool)))]
+        prompt = sample_prompt(category, part, style="personalised", rng=rng)
+    else:
+        pool = _phrasings(category, part, opts.prompt_pool)
+        prompt = pool[int(rng.integers(len(pool)))]
+    if opts.text_augment and rng.random() < opts.text_augment:
+        from t2g_core.text.augment import rewrites
+
+        options = rewrites(prompt, category, part)
+        prompt = options[int(rng.integers(len(options)))]
+    return prompt
 
 
 @lru_cache(maxsize=None)

@@ -20,7 +20,9 @@ class ViewOptions:
     text_style: 'template', 'personalised' (train phrasings only) or 'mixed'
     (personalised with probability ``personalised_ratio``). prompt_pool: how many
     train phrasings per (category, part) personalised prompts draw from (a fixed
-    set, so the text encoder's cache holds them all; 0 = any of them).
+    set, so the text encoder's cache holds them all; 0 = any of them). text_augment:
+    share of prompts replaced by one of their rewrites (``t2g_core.text.augment``:
+    a generic object noun, a clause that names no part).
 
     Partial views only (artefacts off by default; ``DEPTH_CAMERA`` holds typical values):
     rest_pose_prob: share shown lying in a stable resting pose on a table, seen
@@ -41,6 +43,7 @@ class ViewOptions:
     text_style: str = "mixed"
     personalised_ratio: float = 0.5
     prompt_pool: int = 128
+    text_augment: float = 0.0
     rest_pose_prob: float = 0.0
     density_jitter: float = 0.0
     holes: int = 0
@@ -51,8 +54,8 @@ class ViewOptions:
     def __post_init__(self):
         if self.text_style not in TEXT_STYLES:
             raise InputError(f"unknown text style {self.text_style!r}; choose one of {', '.join(TEXT_STYLES)}")
-        shares = {k: getattr(self, k) for k in ("partial_prob", "personalised_ratio", "rest_pose_prob",
-                                                "density_jitter", "patch_prob")}
+        shares = {k: getattr(self, k) for k in ("partial_prob", "personalised_ratio", "text_augment",
+                                                "rest_pose_prob", "density_jitter", "patch_prob")}
         bad = [k for k, v in shares.items() if not 0.0 <= v <= 1.0]
         if bad:
             raise InputError(f"{', '.join(bad)} must lie in [0, 1]")

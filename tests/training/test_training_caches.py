@@ -35,6 +35,20 @@ def test_training_prompts_are_every_prompt_the_views_draw(tiny_data):
     assert templates == {p for p in listed if p.startswith("Grasp the ")} and len(templates) == 4
 
 
+def test_training_prompts_list_the_rewrites_the_views_draw(tiny_data):
+    split = SplitData.load(tiny_data, "train")
+    opts = ViewOptions(**{**MIXED.__dict__, "num_points": 32, "rotate": False, "text_augment": 0.5})
+    listed = set(training_prompts([split], opts))
+    plain = set(training_prompts([split], MIXED))
+    assert plain < listed
+    ds = GraspDataset(split, opts, seed=3)
+    drawn = set()
+    for epoch in range(6):
+        ds.set_epoch(epoch)
+        drawn |= {p for i in range(len(ds)) for p in ds[i]["prompts"]}
+    assert drawn <= listed and drawn - plain and drawn & plain
+
+
 @pytest.mark.parametrize("kind", ["diffusion", "segnet"])
 def test_no_step_waits_for_the_text_encoder(kind, tiny_data, model_overrides, tmp_path, monkeypatch):
     trainer = Trainer(options(kind, tiny_data, tmp_path, model_overrides), distributed.setup("cpu"))

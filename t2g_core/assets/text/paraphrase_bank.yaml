@@ -60,3 +60,13 @@ not_for:
   flashlight: {head: [striking head, working end], body: [container, belly]}
   pump_dispenser: {body: [bottle]}
   wine_glass: {bowl: [basin, scoop]}
+
+# Rewrites of training prompts (t2g_core/text/augment.py): a generic noun for the
+# object, and clauses that name no part before or after the request. None of
+# these words is a held-out verb, wrapper or pattern (tests/text/test_augment.py).
+augment:
+  generic_objects: [object, thing, item]
+  prefixes: ["Gently,", "Carefully,", "Quickly,", "Okay,", "Robot,", "With one hand,", "Using your right hand,",
+             "Using your left hand,", "When you are ready,", "For the next step,", "Slowly,"]
+  suffixes: [gently, carefully, with one hand, for me, right away, if you can, without dropping it, firmly,
+             slowly, and lift it up, from the table, and bring it over here]
