@@ -53,8 +53,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     seg = p.add_argument_group(
         "segmentation", "--segmentation evaluates TextSegNet alone instead of the tables: mean IoU of the named "
         "part with template prompts, held-out phrasings, partial and rotated clouds (uses --data, "
-        "--checkpoints, --objects, --categories, --seed, --json, --markdown, --no-progress)")
+        "--checkpoints, --objects, --categories, --seed, --json, --markdown, --no-progress, --phrasings)")
     seg.add_argument("--segmentation", action="store_true", help="TextSegNet part IoU instead of the tables")
+    seg.add_argument("--phrasings", type=int, default=1,
+                     help="held-out phrasings per (object, part), each one sample (default 1; more: a steadier mean)")
     p.add_argument("--split", choices=("test", "val", "unseen"), default="test",
                    help="objects evaluated: test (default) or val (to choose settings on) for the tables' test "
                    "rows; with --segmentation test, val or unseen")
@@ -119,7 +121,8 @@ def run_segmentation(args: argparse.Namespace) -> int:
     split = SplitData.load(data, args.split)
     model, text_encoder, ckpt = load_segnet(args.checkpoints)
     result = evaluate_segmentation(model, text_encoder, split, max_per_category=args.objects,
-                                   categories=args.categories, seed=args.seed, progress=not args.no_progress)
+                                   categories=args.categories, seed=args.seed, phrasings=args.phrasings,
+                                   progress=not args.no_progress)
     manifest = read_manifest(data)
     notes = {}
     if trained_on(ckpt, manifest) is False:

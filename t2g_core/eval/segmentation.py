@@ -8,9 +8,12 @@ and every condition (``CONDITIONS``), one view of the object's stored
 labelled surface points (``obj_points`` / ``obj_labels``, canonical frame,
 metres) is drawn with ``dataset.draw_view`` as in training, from an rng that
 is a function of (seed, split, object, view), so runs repeat exactly and
-``template`` and ``heldout`` see the same cloud. All parts of the object are
-segmented in one batched ``segment_parts`` call; a point is predicted on the
-part when its probability is >= ``THRESHOLD``.
+``template`` and ``heldout`` see the same cloud. A phrased condition
+(``heldout``) draws ``phrasings`` prompts per (object, part), each one sample
+(one by default; more give a steadier mean: a few words the model misreads
+otherwise decide it). All prompts of the object are segmented in one batched
+``segment_parts`` call; a point is predicted on the part when its probability
+is >= ``THRESHOLD``.
 
 Which points the IoU counts: the distinct input points of the view (the
 model's point count of them, fewer for a partial cloud). There are never
@@ -106,13 +109,15 @@ def evaluate_segmentation(
     max_per_category: int | None = None,
     categories: tuple[str, ...] | None = None,
     seed: int = 0,
+    phrasings: int = 1,
     progress: bool = True,
 ) -> dict:
     """Mean IoU of the named part per condition for a TextSegNet (``model``, ``text_encoder``) on ``split``.
 
     conditions: names in ``CONDITIONS``. max_per_category: the first N
-    objects of each category (None: all); categories: only these categories' objects (None: all). Returns plain data:
-    ``{"split", "seed", "threshold", "iou_points", "objects": [obj_id],
+    objects of each category (None: all); categories: only these categories' objects (None: all); phrasings:
+    prompts per (object, part) of a phrased condition (the first is the one of ``phrasings=1``). Returns plain data:
+    ``{"split", "seed", "threshold", "iou_points", "phrasings", "objects": [obj_id],
     "conditions": {COND: {"mean_iou", "std_iou", "n", "skipped", "target"}},
     "per_category": {CATEGORY: {COND: {"mean_iou", "std_iou", "n"}}},
     "per_part": {CATEGORY: {PART: {COND: {"mean_iou", "std_iou", "n"}}}}}``
@@ -121,6 +126,8 @@ def evaluate_segmentation(
     unknown = [c for c in conditions if c not in CONDITIONS]
     if unknown or not conditions:
         raise InputError(f"unknown conditions {unknown}; choose among {', '.join(CONDITIONS)}")
+    if phrasings < 1:
+        raise InputError(f"phrasings must be >= 1, got {phrasings}")
     a = split.a
     chosen = first_per_category(a["obj_category"], max_per_category, categories)
     num_points = int(model.cfg.condition.num_points)
@@ -146,12 +153,13 @@ def evaluate_segmentation(
             skipped[cond] += int((~present).sum())
             if not present.any():
                 continue
-            keep = [p for p, ok in zip(parts, present) if ok]
-            prompts = [_prompt(category, names[p], spec.prompts, _rng(seed, split.name, o, _PROMPT_TAG, p))
-                       for p in keep]
+            per_part = 1 if spec.prompts == "template" else phrasings
+            keep = [p for p, ok in zip(parts, present) if ok for _ in range(per_part)]
+            rngs = {p: _rng(seed, split.name, o, _PROMPT_TAG, p) for p in set(keep)}
+            prompts = [_prompt(category, names[p], spec.prompts, rngs[p]) for p in keep]
             run_seed = int(_rng(seed, split.name, o, _SEED_TAG, spec.view_tag).integers(2**31))
             prob = segment_parts(model, text_encoder, pts[idx] @ rot.T, prompts, seed=run_seed)  # (k, n)
-            iou = mask_iou(prob >= THRESHOLD, truth[present]).tolist()
+            iou = mask_iou(prob >= THRESHOLD, np.repeat(truth[present], per_part, 0)).tolist()
             ious[cond] += iou
             cat_lists[cond] += iou
             part_lists = by_part.setdefault(category, {})
@@ -162,6 +170,7 @@ def evaluate_segmentation(
         "seed": int(seed),
         "threshold": THRESHOLD,
         "iou_points": "distinct input points of each view (all of them reach the network)",
+        "phrasings": int(phrasings),
         "objects": [str(a["obj_ids"][o]) for o in chosen],
         "conditions": {c: dict(_summary(ious[c]), skipped=skipped[c], target=TARGETS[c]) for c in conditions},
         "per_category": {cat: {c: _summary(v) for c, v in lists.items()} for cat, lists in by_cat.items()},
@@ -195,7 +204,8 @@ def markdown(result: dict) -> str:
                 f" ({meta.get('max_per_category') or 'all'} per category); seed {result['seed']}; "
                 f"{meta.get('wall_s')} s.", ""]
     out += ["IoU of the named part (probability >= "
-            f"{result['threshold']}) over the {result['iou_points']}.", "",
+            f"{result['threshold']}) over the {result['iou_points']}; "
+            f"{result.get('phrasings', 1)} held-out phrasing(s) per (object, part).", "",
             "| condition | mean IoU | std | n | skipped | target |", "|---|---:|---:|---:|---:|---:|"]
     for name, r in conds.items():
         target = "-" if r["target"] is None else f">= {r['target']:.2f}"

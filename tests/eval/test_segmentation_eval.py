@@ -11,6 +11,7 @@ from t2g_core.cli import main
 from t2g_core.data.dataset import SplitData
 from t2g_core.domain.schema import GRASP_DIM
 from t2g_core.domain.taxonomy import CATEGORY_BY_KEY
+from t2g_core.errors import InputError
 from t2g_core.eval.segmentation import CONDITIONS, TARGETS, evaluate_segmentation, first_per_category, mask_iou
 from t2g_core.text.prompt_parse import parse_prompt
 
@@ -161,3 +162,31 @@ def test_cli_writes_json_and_markdown(seg_data, checkpoints, tmp_path, capsys):
     unseen = json.loads(captured.out)  # stdout holds the JSON only
     assert unseen["split"] == "unseen" and list(unseen["per_category"]) == ["spatula"]
     assert "| heldout |" in captured.err
+
+
+class RecordingEncoder(PartIndexEncoder):
+    """PartIndexEncoder that keeps every prompt it was given."""
+
+    def __init__(self):
+        self.seen = []
+
+    def encode(self, prompts):
+        self.seen += list(prompts)
+        return super().encode(prompts)
+
+
+def test_more_phrasings_are_more_samples_and_keep_the_first():
+    split = _split()
+    one, three = RecordingEncoder(), RecordingEncoder()
+    r1 = evaluate_segmentation(OracleSegNet(), one, split, conditions=("template", "heldout"), progress=False)
+    r3 = evaluate_segmentation(OracleSegNet(), three, split, conditions=("template", "heldout"), phrasings=3,
+                               progress=False)
+    assert r3["phrasings"] == 3 and r1["phrasings"] == 1
+    assert r3["conditions"]["template"]["n"] == r1["conditions"]["template"]["n"] == 6
+    assert r3["conditions"]["heldout"]["n"] == 3 * r1["conditions"]["heldout"]["n"] == 18
+    held1 = [p for p in one.seen if not p.startswith("Grasp the ")]
+    held3 = [p for p in three.seen if not p.startswith("Grasp the ")]
+    assert held3[::3] == held1  # the first phrasing of each part is the one a single-phrasing run draws
+    assert len(set(held3)) > len(set(held1))
+    with pytest.raises(InputError, match="phrasings"):
+        evaluate_segmentation(OracleSegNet(), one, split, phrasings=0, progress=False)
