@@ -19,6 +19,7 @@ from functools import lru_cache
 import numpy as np
 
 from t2g_core.domain.assets import load_yaml_asset
+from t2g_core.errors import InputError
 from t2g_core.text.paraphrase import word_split
 
 REWRITES = ("generic_object", "filler", "both")
@@ -38,8 +39,12 @@ def _whole_words(forms: tuple[str, ...]) -> re.Pattern:
 
 @lru_cache(maxsize=None)
 def _patterns(category: str, part: str) -> tuple[re.Pattern, re.Pattern]:
-    """(the train words for ``category``, every word for ``part``) as whole-word patterns."""
-    part_train, part_held, cat_train, _ = word_split(category, part)
+    """(the train words for ``category``, every word for ``part``) as whole-word patterns; a category
+    or part the taxonomy lacks (a user's dataset) is named by its key ("tea_pot" -> "tea pot")."""
+    try:
+        part_train, part_held, cat_train, _ = word_split(category, part)
+    except InputError:
+        return _whole_words((category.replace("_", " "),)), _whole_words((part.replace("_", " "),))
     return _whole_words(cat_train), _whole_words(part_train + part_held)
 
 

@@ -31,6 +31,9 @@ def test_a_generic_noun_replaces_the_object_word_only():
     _, _, _, held_cat = word_split("frying_pan", "handle")
     assert generic_object(f"Grasp the {held_cat[0]} by its handle", "frying_pan", "handle", rng) == \
         f"Grasp the {held_cat[0]} by its handle"
+    # a category of a user's dataset that the taxonomy lacks is named by its key
+    out = generic_object("Grasp the spout of the tea pot", "tea_pot", "spout", rng)
+    assert out.startswith("Grasp the spout of the ") and "tea pot" not in out
 
 
 def test_fillers_go_before_the_request_or_before_its_closing_mark():
