@@ -180,7 +180,11 @@ def build_object_field(
         # one channel is the whole object; the other part is nowhere (1 m away), so a term that
         # keeps the hand off it does nothing
         d_part, d_rest = d_all, np.full_like(d_all, 1.0)
-    inside = _inside(pts, tree, d_all, lo, hi, resolution).reshape(-1) | _between_sheets(pts, tree, centres, d_all)
+    # every point's nearest cloud points, itself first: the shell's spacing and the sheets' normals
+    self_d, self_nn = tree.query(pts, k=max(2, min(8, len(pts))), workers=-1)
+    spacing = float(np.median(self_d[:, 1]))
+    inside = (_inside(spacing, d_all, lo, hi, resolution).reshape(-1)
+              | _between_sheets(pts, tree, self_nn, centres, d_all))
     sdf = np.where(inside, -d_all, d_all - point_radius)
 
     grid = np.stack([sdf, d_part, d_rest]).reshape(1, 3, resolution, resolution, resolution)
@@ -191,8 +195,9 @@ def build_object_field(
     )
 
 
-def _inside(pts, tree, d_all, lo, hi, resolution) -> np.ndarray:
-    """(R, R, R) bool: grid points inside a closed shell of the cloud.
+def _inside(spacing: float, d_all, lo, hi, resolution) -> np.ndarray:
+    """(R, R, R) bool: grid points inside a closed shell of the cloud whose points lie ``spacing`` m
+    apart (median nearest-neighbour distance); ``d_all`` (R^3,) m: each grid point's distance to it.
 
     The voxels near the points form a shell (thick enough to close the gaps
     between neighbouring points); the holes it encloses are filled; shell
@@ -200,7 +205,6 @@ def _inside(pts, tree, d_all, lo, hi, resolution) -> np.ndarray:
     Open shells (partial views) enclose nothing, so only the point spheres repel.
     """
     pitch = float((hi - lo).max() / (resolution - 1))
-    spacing = float(np.median(tree.query(pts, k=2)[0][:, 1]))
     shell = (d_all <= 0.87 * pitch + 1.5 * spacing).reshape(resolution, resolution, resolution)
     filled = ndimage.binary_fill_holes(shell)
     interior = filled & ~shell
@@ -211,17 +215,17 @@ def _inside(pts, tree, d_all, lo, hi, resolution) -> np.ndarray:
     return interior | (shell & filled & (to_interior < to_exterior))
 
 
-def _between_sheets(pts: np.ndarray, tree: cKDTree, centres: np.ndarray, d_all: np.ndarray) -> np.ndarray:
+def _between_sheets(pts: np.ndarray, tree: cKDTree, own: np.ndarray, centres: np.ndarray,
+                    d_all: np.ndarray) -> np.ndarray:
     """(M,) bool: grid centres (M, 3) m within ``SHEET_BAND_M`` of the cloud ``pts`` (N, 3) m whose
     nearest points lie on both sides of the surface at the nearest one; ``d_all`` (M,) m: each
     centre's distance to the cloud. That surface's normal is the smallest principal axis of the
-    nearest point's own neighbours, which lie on one sheet."""
+    nearest point's own neighbours ``own`` (N, <= 8) (indices, itself first), which lie on one sheet."""
     near = np.flatnonzero(d_all < SHEET_BAND_M)
     out = np.zeros(len(centres), bool)
     k = min(SHEET_NEIGHBOURS, len(pts))
     if len(near) == 0 or k < 4:
         return out
-    _, own = tree.query(pts, k=min(8, len(pts)), workers=-1)
     spread = pts[own] - pts[own].mean(1, keepdims=True)
     normals = np.linalg.eigh(np.einsum("nki,nkj->nij", spread, spread))[1][:, :, 0]   # (N, 3)
     _, nn = tree.query(centres[near], k=k, workers=-1)                                 # (C, k), nearest first

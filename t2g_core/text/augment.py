@@ -18,17 +18,16 @@ from functools import lru_cache
 
 import numpy as np
 
-from t2g_core.domain.assets import load_yaml_asset
 from t2g_core.errors import InputError
-from t2g_core.text.paraphrase import word_split
+from t2g_core.text.paraphrase import _bank, word_split
 
 REWRITES = ("generic_object", "filler", "both")
 PER_PROMPT = 2  # rewrites of each prompt: the training set of prompts stays finite, so it is encoded once
 
 
-@lru_cache(maxsize=1)
 def _words() -> dict:
-    return load_yaml_asset("text", "paraphrase_bank.yaml")["augment"]
+    """The bank's ``augment`` section (the paraphrase module's cached copy of the file)."""
+    return _bank()["augment"]
 
 
 def _whole_words(forms: tuple[str, ...]) -> re.Pattern:
