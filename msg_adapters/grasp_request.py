@@ -49,6 +49,9 @@ class RequestOptions:
     fields of those names, metres; a Franka Hand by default): its widest opening, finger
     length, palm distance behind the grasp centre, and the segmenter confidence under which
     a closing point does not count as on the named part.
+    ``hold_check``: simulate each candidate holding the object against gravity along -z of the
+    cloud's frame (``Text2Grasp.synthesize``'s ``hold_check``; publish clouds in a frame whose z
+    points up, e.g. the robot's base) and rank the grasps that hold first.
     """
 
     num_grasps: int = 20
@@ -56,6 +59,7 @@ class RequestOptions:
     diffusion_steps: int = 0
     opt_iterations: int = -1
     candidates_per_grasp: int = 0
+    hold_check: bool = False
     seed: int = -1
     max_points: int = 2_000_000
     max_cloud_age_s: float = 1.0
@@ -100,6 +104,8 @@ class RequestOptions:
             out["opt_iterations"] = self.opt_iterations
         if self.candidates_per_grasp > 0:
             out["candidates_per_grasp"] = self.candidates_per_grasp
+        if self.hold_check:
+            out["hold_check"] = True
         return out
 
 

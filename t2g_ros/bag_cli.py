@@ -122,6 +122,8 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--diffusion-steps", type=int)
     p.add_argument("--opt-iterations", type=int)
     p.add_argument("--candidates-per-grasp", type=int)
+    p.add_argument("--hold-check", action="store_true", default=None,
+                   help="simulate each candidate holding the object (gravity along the cloud frame's -z)")
     p.add_argument("--max-points", type=int, help="clouds with more points are refused")
     p.add_argument("--checkpoints", help="model folder (default: the shipped models)")
     p.add_argument("--json", metavar="PATH", help="write a summary JSON object ('-' = stdout)")
@@ -135,7 +137,7 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             cloud_topic=args.cloud_topic, prompt_topic=args.prompt_topic, namespace=args.namespace,
             max_cloud_age_s=args.max_cloud_age, cloud_wait_timeout_s=args.cloud_wait_timeout, storage=args.storage,
             diffusion_steps=args.diffusion_steps, opt_iterations=args.opt_iterations,
-            candidates_per_grasp=args.candidates_per_grasp, max_points=args.max_points,
+            candidates_per_grasp=args.candidates_per_grasp, hold_check=args.hold_check, max_points=args.max_points,
         )
         print(f"t2g bag run: {summary.requests} prompts ({summary.ok} ok, {summary.failed} failed)", file=sys.stderr)
         return _report(summary, args.json)

@@ -41,7 +41,7 @@ class BenchOptions:
     throughput_runs timed calls per batch size in ``THROUGHPUT_SIZES``; presets: the settings
     presets timed, the first also for the headline latency and the throughput;
     opt_iterations / diffusion_steps / candidates_per_grasp: None keeps each preset's, a value
-    overrides it in every preset timed."""
+    overrides it in every preset timed; hold_check: every call runs the pipeline's hold check."""
 
     num_runs: int = 20
     warmup: int = 3
@@ -52,6 +52,7 @@ class BenchOptions:
     opt_iterations: int | None = None
     diffusion_steps: int | None = None
     candidates_per_grasp: int | None = None
+    hold_check: bool = False
     device: str = "cpu"
     seed: int = 0
 
@@ -92,7 +93,7 @@ def _call(pipe, points, opts: BenchOptions, num: int, seed: int, preset: str, op
     start = time.perf_counter()
     res = pipe.synthesize(points, PROMPT, num, seed=seed, opt_mode=opt_mode, preset=preset,
                           opt_iterations=opts.opt_iterations, diffusion_steps=opts.diffusion_steps,
-                          candidates_per_grasp=opts.candidates_per_grasp)
+                          candidates_per_grasp=opts.candidates_per_grasp, hold_check=opts.hold_check)
     return time.perf_counter() - start, res.timings
 
 

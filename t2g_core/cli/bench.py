@@ -30,6 +30,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="reverse diffusion steps in every preset timed (default: each preset's)")
     p.add_argument("--candidates-per-grasp", type=int, default=None,
                    help="grasps optimised per grasp returned, in every preset timed (default: each preset's)")
+    p.add_argument("--hold-check", action="store_true", help="every call runs the pipeline's hold check")
     p.add_argument("--device", default="cpu", help="cpu, cuda or cuda:N")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -43,6 +44,7 @@ def run(args: argparse.Namespace) -> int:
     changes = {"num_runs": args.num_runs, "warmup": args.warmup, "opt_iterations": args.opt_iterations,
                "diffusion_steps": args.diffusion_steps, "candidates_per_grasp": args.candidates_per_grasp}
     opts = replace(base, num_grasps=args.num_grasps, device=args.device, presets=parse_presets(args.presets),
+                   hold_check=args.hold_check,
                    **{k: v for k, v in changes.items() if v is not None})
     result = run_bench(opts, args.checkpoints, progress=not args.no_progress)
     print(format_table(result), file=sys.stderr if args.json == "-" else sys.stdout)

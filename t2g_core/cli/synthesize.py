@@ -79,6 +79,11 @@ def register(sub) -> None:
                    help="also draw each grasp's parallel-jaw gripper grasp in the picture and the GLB")
     p.add_argument("--gripper-max-width", type=float, default=None, metavar="M",
                    help="the gripper's widest opening in metres (default: the Franka-Hand-like 0.08)")
+    p.add_argument("--hold-check", action="store_true",
+                   help="simulate each candidate holding the object against gravity (about 35 ms each) and rank "
+                   "the ones that hold first; the result's scores get hold_cm")
+    p.add_argument("--gravity", type=float, nargs=3, default=(0.0, 0.0, -1.0), metavar=("X", "Y", "Z"),
+                   help="direction of gravity in the input's frame, for --hold-check (default 0 0 -1)")
     p.set_defaults(func=run_synthesize)
     s = sub.add_parser("segment", help="the part a prompt names, as a per-point mask (TextSegNet)")
     add_input_args(s)
@@ -95,7 +100,8 @@ def run_synthesize(args) -> int:
     gripper = None if args.gripper_max_width is None else GripperConfig(max_width=args.gripper_max_width)
     points = load_input(args)
     gs = load_pipeline(args).synthesize(points, args.prompt, args.num, seed=args.seed, category=args.category,
-                                          guidance=args.guidance, gripper=gripper)
+                                          guidance=args.guidance, gripper=gripper, hold_check=args.hold_check,
+                                          gravity=args.gravity)
     out = Path(args.out)
     png = render_grasps(gs, out / "grasps.png", top=args.top, gripper=args.gripper)
     glb = export_grasps_glb(gs, out / "grasps.glb", top=args.top, gripper=args.gripper)
@@ -110,11 +116,15 @@ def run_synthesize(args) -> int:
 
 def summary(gs) -> str:
     """A few lines a person reads: what was asked, what came out, how long it took."""
+    from t2g_core.pipeline.hold_check import HOLD_LIMIT_CM
+
     on_part = float(np.mean(np.asarray(gs.scores["contact_part"]) == gs.part)) * 100.0
     t = gs.timings
     stages = ", ".join(f"{k} {v:.2f}" for k, v in t.items() if k != "total")
+    held = "" if "hold_cm" not in gs.scores else \
+        f"; {int(np.sum(gs.scores['hold_cm'] <= HOLD_LIMIT_CM))} hold the object (moved <= {HOLD_LIMIT_CM:g} cm)"
     return (f"{len(gs)} grasps for {gs.prompt!r}: part {gs.part!r} of {gs.category or 'an unnamed object'}; "
-            f"{on_part:.0f} % touch it most; best penetration {gs.scores['penetration_cm'][0]:.2f} cm\n"
+            f"{on_part:.0f} % touch it most; best penetration {gs.scores['penetration_cm'][0]:.2f} cm{held}\n"
             f"time {t.get('total', 0.0):.2f} s ({stages})")
 
 

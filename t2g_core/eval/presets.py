@@ -19,7 +19,8 @@ class EvalPreset:
     per object, the prompts cycling over its parts. rows: the rows computed.
     diffusion_steps / opt_iterations: None keeps the pipeline's defaults
     (T = 100, 200 iterations); guidance: None keeps the diffusion checkpoint's;
-    candidates_per_grasp: None keeps the settings preset's.
+    candidates_per_grasp: None keeps the settings preset's. hold_check: the pipeline's hold check
+    on (``PipelineConfig.hold_check``; gravity along the canonical frame's -z, as the SD test's).
     input_points: points sampled from each mesh
     as the input cloud. picture_objects: objects shown in the picture.
     data_dir: the dataset folder read when neither ``--data`` nor
@@ -38,6 +39,7 @@ class EvalPreset:
     opt_iterations: int | None = None
     guidance: float | None = None
     candidates_per_grasp: int | None = None
+    hold_check: bool = False
     input_points: int = 2048
     picture_objects: int = 4
     data_dir: str = "data_cache/default"

@@ -39,6 +39,8 @@ from t2g_core.pipeline.presets import get_preset as get_settings
 
 # Splits whose objects the test-split rows may read: "val" to choose settings on, "test" to report.
 EVAL_SPLITS = ("test", "val")
+# Gravity of the SD test in the canonical frame (metrics.simulation); a view rotates it with its points.
+DOWN = np.array([0.0, 0.0, -1.0])
 
 # Rows shown in the picture, one column each.
 PICTURE_ROWS = ("Test_GT", "Base_diffusion", "Ours_template")
@@ -270,7 +272,8 @@ def _model_row(pipe, spec: RowSpec, settings: SettingsPreset, objects, cfg: Eval
                                       requests.request_seed(obj, part, seed, spec.split), opt_mode=spec.opt_mode,
                                       opt_iterations=cfg.opt_iterations, diffusion_steps=cfg.diffusion_steps,
                                       guidance=cfg.guidance, candidates_per_grasp=cfg.candidates_per_grasp,
-                                      canonical_prompt=spec.canonical_prompts, preset=settings)
+                                      canonical_prompt=spec.canonical_prompts, preset=settings,
+                                      hold_check=cfg.hold_check, gravity=view.rotation @ DOWN)
             except InputError as exc:  # e.g. the segmenter finds no such part on this cloud
                 failed.append({"object": obj.obj_id, "prompt": prompt, "grasps": int(count), "error": str(exc)})
                 continue

@@ -31,7 +31,7 @@ from t2g_core.gripper.config import GripperConfig
 from t2g_core.metrics.convex_decomposition import VHACD_RESOLUTION, ConvexDecomposition
 from t2g_core.metrics.mass import checked_mass_kg, object_mass_kg
 from t2g_core.metrics.object_cache import ObjectCache, cache_or_temporary
-from t2g_core.metrics.simulation import GRAVITY_M_S2, TIME_STEP_S, _gravity, add_object, reset_world
+from t2g_core.metrics.simulation import GRAVITY_M_S2, TIME_STEP_S, add_object, gravity_vector, reset_world
 
 OBJECT_FRICTION, OBJECT_RESTITUTION = 1.0, 0.0
 FINGER_MASS_KG, PALM_MASS_KG = 0.05, 0.7
@@ -146,7 +146,7 @@ def gripper_hold(
         raise InputError(f"poses must be (G, 4, 4) and widths (G,), got {poses.shape} and {widths.shape}")
     if mass_kg is not None:
         mass_kg = checked_mass_kg(mass_kg)
-    gravity = _gravity(gravity_dir)
+    gravity = gravity_vector(gravity_dir)
     out = np.zeros(len(poses), dtype=bool)
     runnable = np.isfinite(poses).all(axis=(1, 2)) & np.isfinite(widths) & (widths <= config.max_width) \
         & (widths > 0)

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 import pybullet
@@ -35,7 +36,9 @@ HAND_FRICTION, HAND_RESTITUTION = 3.0, 0.0
 OBJECT_MASS_KG, OBJECT_FRICTION, OBJECT_RESTITUTION = 1.0, 3.0, 0.5
 
 
-def _gravity(direction: Sequence[float]) -> list[float]:
+def gravity_vector(direction: Sequence[float]) -> list[float]:
+    """Gravity (m/s^2, ``GRAVITY_M_S2`` long) along ``direction`` (3,); InputError for a zero or
+    non-finite one."""
     vec = np.asarray(direction, dtype=np.float64).reshape(-1)
     norm = float(np.linalg.norm(vec)) if vec.shape == (3,) else 0.0
     if not math.isfinite(norm) or norm == 0.0:
@@ -83,12 +86,19 @@ def _displacement_m(
         hand_body, -1, lateralFriction=HAND_FRICTION, restitution=HAND_RESTITUTION, physicsClientId=client
     )
     obj_body = add_object(client, parts, mass_kg, OBJECT_FRICTION, OBJECT_RESTITUTION)
+    return measure_fall(client, obj_body, parts.centre_of_mass, stop_above_m)
+
+
+def measure_fall(client: int, obj_body: int, start: np.ndarray, stop_above_m: float) -> float:
+    """Step the client's world by the protocol's ``NUM_STEPS``; the distance (m) the body ``obj_body``
+    moved from ``start`` (m), checked every ``CHECK_EVERY`` steps: the distance so far once it
+    exceeds ``stop_above_m``."""
     moved = 0.0
     for step in range(1, NUM_STEPS + 1):
         pybullet.stepSimulation(physicsClientId=client)
         if step % CHECK_EVERY == 0 or step == NUM_STEPS:
             end, _ = pybullet.getBasePositionAndOrientation(obj_body, physicsClientId=client)
-            moved = float(np.linalg.norm(np.asarray(end) - parts.centre_of_mass))
+            moved = float(np.linalg.norm(np.asarray(end) - start))
             if moved > stop_above_m:
                 break
     return moved
@@ -127,24 +137,33 @@ def simulation_displacement_cm(
     mass_kg = checked_mass_kg(mass_kg)
     verts = validation.hand_vertices(hand_verts)
     faces = validation.hand_faces(hand_faces, verts.shape[1], closed=False)
-    gravity = _gravity(gravity_dir)
+    gravity = gravity_vector(gravity_dir)
     indices = faces.reshape(-1).tolist()
-    out = np.full(len(verts), FAILED_SD_CM)
     with cache_or_temporary(cache) as objects:
         try:
             parts = objects.convex_parts(obj_mesh, vhacd_resolution)
         except RuntimeError as exc:
             warnings.warn(f"{exc}; every grasp of this object counts {FAILED_SD_CM} cm", stacklevel=2)
-            return out
-        client = pybullet.connect(pybullet.DIRECT)
-        try:
-            for g, hand in enumerate(tqdm(verts, desc="simulation", unit="grasp", disable=not progress)):
-                try:
-                    moved = _displacement_m(client, hand, indices, parts, gravity, stop_above_cm / 100.0, mass_kg)
-                except pybullet.error:
-                    continue
-                if math.isfinite(moved):
-                    out[g] = moved * 100.0
-        finally:
-            pybullet.disconnect(physicsClientId=client)
+            return np.full(len(verts), FAILED_SD_CM)
+        return simulate_each(verts, lambda client, hand: _displacement_m(
+            client, hand, indices, parts, gravity, stop_above_cm / 100.0, mass_kg), progress=progress)
+
+
+def simulate_each(items: Sequence, displacement_m: Callable[[int, Any], float], *,
+                  progress: bool = False) -> np.ndarray:
+    """(len(items),) cm: ``displacement_m(client, item)`` (a distance in m) for each item, all in one
+    PyBullet DIRECT client; a simulation that fails (PyBullet error or non-finite result) counts
+    ``FAILED_SD_CM``."""
+    out = np.full(len(items), FAILED_SD_CM)
+    client = pybullet.connect(pybullet.DIRECT)
+    try:
+        for g, item in enumerate(tqdm(items, desc="simulation", unit="grasp", disable=not progress)):
+            try:
+                moved = displacement_m(client, item)
+            except pybullet.error:
+                continue
+            if math.isfinite(moved):
+                out[g] = moved * 100.0
+    finally:
+        pybullet.disconnect(physicsClientId=client)
     return out

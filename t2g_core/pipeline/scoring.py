@@ -31,6 +31,7 @@ def score_grasps(
     target_part: str,
     field: ObjectField,
     part_probability: np.ndarray | None = None,
+    hold_cm: np.ndarray | None = None,
 ) -> dict[str, np.ndarray]:
     """Scores of G grasps; vertices (G, V, 3) m, points (N, 3) m with labels (N,) into part_names.
 
@@ -40,7 +41,8 @@ def score_grasps(
     the named part), contact_part (str: the part touched most, or "none"), score;
     with ``part_probability`` (N,), the segmenter's probability that each point
     lies on the named part, also part_confidence (its mean over the contact
-    points; 0 without contact).
+    points; 0 without contact); with ``hold_cm`` (G,), how far each grasp let the object move in
+    the hold check (``pipeline.hold_check``), also hold_cm, and the score counts it.
     """
     with torch.no_grad():
         sdf = field.query(vertices, channels=(SDF,))[..., 0].cpu().numpy()
@@ -62,8 +64,10 @@ def score_grasps(
         "contact_points": total,
         "on_part_share": share,
         "contact_part": contact_part,
-        "score": rank_key(share, pen_cm, tip_cm),
+        "score": rank_key(share, pen_cm, tip_cm, hold_cm),
     }
+    if hold_cm is not None:
+        out["hold_cm"] = np.asarray(hold_cm, dtype=np.float64)
     if part_probability is not None:
         summed = np.bincount(grasp_of, weights=np.asarray(part_probability, np.float64)[point_of],
                              minlength=len(total))
@@ -97,7 +101,10 @@ def _count(grasp_of: np.ndarray, label_of: np.ndarray, g_count: int, num_parts: 
     return counts
 
 
-def rank_key(on_part_share: np.ndarray, penetration_cm: np.ndarray, tip_distance_cm: np.ndarray) -> np.ndarray:
+def rank_key(on_part_share: np.ndarray, penetration_cm: np.ndarray, tip_distance_cm: np.ndarray,
+             hold_cm: np.ndarray | None = None) -> np.ndarray:
     """Higher is better: share of contact on the named part (0..1), minus 0.5 per cm of
-    penetration, minus 0.1 per cm of mean distance of the used fingertips to the surface."""
-    return on_part_share - 0.5 * penetration_cm - 0.1 * tip_distance_cm
+    penetration, minus 0.1 per cm of mean distance of the used fingertips to the surface; with
+    ``hold_cm``, minus 0.2 per cm the object moved in the hold check (weight chosen on val)."""
+    key = on_part_share - 0.5 * penetration_cm - 0.1 * tip_distance_cm
+    return key if hold_cm is None else key - 0.2 * np.asarray(hold_cm, dtype=np.float64)

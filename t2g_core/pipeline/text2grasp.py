@@ -41,10 +41,12 @@ from t2g_core.models.checkpoint import load_checkpoint
 from t2g_core.models.diffusion.sampler import check_guidance, sampling_schedule
 from t2g_core.models.grasp_codec import unpack
 from t2g_core.models.inference import generate_grasps, segment_part, segment_parts
+from t2g_core.metrics.simulation import gravity_vector
 from t2g_core.models.text_encoder import load_text_encoder
 from t2g_core.optim import OptimConfig, build_object_field, optimise_grasps
 from t2g_core.pipeline.checkpoints import checkpoint_path
 from t2g_core.pipeline.device import check_device
+from t2g_core.pipeline.hold_check import hold_displacement_cm
 from t2g_core.pipeline.presets import FAST, SettingsPreset, get_preset
 from t2g_core.pipeline.scoring import score_grasps
 from t2g_core.text.part_meaning import PartMeaning
@@ -100,8 +102,14 @@ class PipelineConfig:
     candidates_per_grasp: int = FAST.candidates_per_grasp
     # A parallel-jaw gripper grasp per hand grasp (GraspSet.gripper; t2g_core.gripper); None: none.
     gripper: GripperConfig | None = GripperConfig()
+    # Simulate every candidate against the cloud (pipeline.hold_check) and rank the ones that hold
+    # the object first (scores' hold_cm); gravity along ``gravity`` in the cloud's frame. About 35 ms
+    # per candidate on one core, so off by default.
+    hold_check: bool = False
+    gravity: tuple[float, float, float] = (0.0, 0.0, -1.0)
 
     def __post_init__(self) -> None:
+        gravity_vector(self.gravity)
         if not 0.0 <= self.field_point_radius <= MAX_POINT_RADIUS_M:
             raise InputError(f"field_point_radius must lie in [0, {MAX_POINT_RADIUS_M}] m, "
                              f"got {self.field_point_radius!r}")
@@ -129,6 +137,7 @@ class Text2Grasp:
         self.vocabulary: dict[str, tuple[str, ...]] = {
             k: tuple(v) for k, v in (self.meta.get("vocabulary") or {}).items()}
         self._skin = VertexSubset(hand, spread_vertex_ids(hand, config.opt_vertices)).to(device)
+        self._bones = hand.layer.lbs_weights.argmax(1).cpu().numpy()  # the hold check's hand: a hull per bone
         self._meaning = PartMeaning(self._sentence_embeddings)
         self._lock = threading.Lock()
         # torch's thread count is per thread (OpenMP): the side thread sets its own once, or its
@@ -167,7 +176,8 @@ class Text2Grasp:
                    opt_iterations: int | None = None, diffusion_steps: int | None = None,
                    canonical_prompt: bool | None = None, candidates_per_grasp: int | None = None,
                    preset: str | None = None, eta: float | None = None,
-                   guidance: float | None = None, gripper: GripperConfig | None = None) -> GraspSet:
+                   guidance: float | None = None, gripper: GripperConfig | None = None,
+                   hold_check: bool | None = None, gravity: ArrayLike | None = None) -> GraspSet:
         """Grasps for ``prompt`` on ``points`` (N, 3) m, any frame; ranked best first (see scoring.rank_key).
 
         ``category`` is a hint when the prompt does not name the object. ``preset`` ("fast",
@@ -175,7 +185,8 @@ class Text2Grasp:
         config's; ``diffusion_steps``, ``eta``, ``guidance``, ``opt_iterations``,
         ``candidates_per_grasp`` and ``canonical_prompt`` then override single ``PipelineConfig``
         fields of those names; ``gripper`` is the gripper of this call's gripper grasps (None: the
-        config's, which may be none).
+        config's, which may be none). ``hold_check`` simulates each candidate held against gravity
+        (along ``gravity``, in the frame of ``points``) and ranks those that hold first.
         Raises ``InputError`` for bad input (message says what to change).
         """
         if not isinstance(num_grasps, (int, np.integer)) or not 1 <= int(num_grasps) <= 1024:
@@ -200,9 +211,14 @@ class Text2Grasp:
                 check_guidance(sampling[2])
         if gripper is not None and not isinstance(gripper, GripperConfig):
             raise InputError(f"gripper must be a t2g_core.gripper.GripperConfig, got {type(gripper).__name__}")
+        hold = config.hold_check if hold_check is None else hold_check
+        if not isinstance(hold, (bool, np.bool_)):
+            raise InputError(f"hold_check must be true or false, got {hold!r}")
+        down = tuple(gravity_vector(config.gravity if gravity is None else gravity))
         with self._lock, _intra_op_threads(self.config.num_threads):
             return self._run(points, prompt, int(num_grasps), seed, category, optim, sampling, canonical_prompt,
-                             int(candidates), self.config.gripper if gripper is None else gripper)
+                             int(candidates), self.config.gripper if gripper is None else gripper,
+                             down if hold else None)
 
     def segment(self, points: ArrayLike, prompt: str, *, category: str | None = None, seed: int | None = None,
                 canonical_prompt: bool | None = None) -> PartMask:
@@ -219,7 +235,8 @@ class Text2Grasp:
     # ------------------------------------------------------------------ stages
     def _run(self, points, prompt, num, seed, category, optim: OptimConfig,
              sampling: tuple[int | None, float, float | None],
-             canonical: bool | None, candidates: int, gripper_config: GripperConfig | None) -> GraspSet:
+             canonical: bool | None, candidates: int, gripper_config: GripperConfig | None,
+             gravity: tuple[float, float, float] | None) -> GraspSet:
         start = time.perf_counter()
         timings: dict[str, float] = {}
         clock = _Clock(timings)
@@ -257,8 +274,12 @@ class Text2Grasp:
         with torch.no_grad():
             out = self.hand(res.pose, res.betas, res.transl)
         fingers = g["fingers"].cpu().numpy().astype(np.int8)
+        hold_cm = None
+        if gravity is not None:
+            hold_cm = hold_displacement_cm(out.vertices.cpu().numpy(), self._bones, sub, gravity)
+            clock.lap("hold")
         scores = score_grasps(out.vertices, self.hand.tip_vertex_ids, fingers, sub, labels, part_names, part, field,
-                              part_probability=part_prob)
+                              part_probability=part_prob, hold_cm=hold_cm)
         order = np.argsort(-scores["score"], kind="stable")[:num]  # the best num of the candidates
         clock.lap("score")
         gripper = None if gripper_config is None else gripper_grasps(

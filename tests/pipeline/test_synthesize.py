@@ -202,3 +202,19 @@ def test_a_mug_as_wide_as_it_is_tall_is_grasped_by_its_handle_for_every_seed(pip
         wrists = res.joints[:, 0]
         on_handle.append(float(np.mean(wrists[:, 0] > 0.0)))  # the handle is on +x
     assert min(on_handle) >= 0.5, on_handle
+
+
+def test_the_hold_check_scores_and_ranks_every_grasp(pipe, mug_cloud):
+    from t2g_core.pipeline.scoring import rank_key
+
+    res = pipe.synthesize(mug_cloud, "grasp the handle of the mug", 3, seed=2, hold_check=True, **FAST)
+    s = res.scores
+    assert s["hold_cm"].shape == (3,) and np.all(s["hold_cm"] >= 0.0)
+    np.testing.assert_allclose(s["score"], rank_key(s["on_part_share"], s["penetration_cm"], s["tip_distance_cm"],
+                                                    s["hold_cm"]))
+    assert "hold" in res.timings
+    assert "hold_cm" not in pipe.synthesize(mug_cloud, "grasp the handle of the mug", 3, seed=2, **FAST).scores
+    with pytest.raises(InputError, match="gravity"):
+        pipe.synthesize(mug_cloud, "grasp the handle of the mug", 3, hold_check=True, gravity=(0, 0, 0))
+    with pytest.raises(InputError, match="hold_check"):
+        pipe.synthesize(mug_cloud, "grasp the handle of the mug", 3, hold_check="yes")

@@ -1,0 +1,90 @@
+"""Does a grasp hold the object it was made for? The simulation test, run on the cloud alone.
+
+The metric's simulation (``metrics.simulation``: a static hand, the object at
+1 kg under gravity, PyBullet's protocol) needs the object's closed mesh for
+VHACD; a request has only its cloud. So here the object is the cloud's convex
+patches (``geometry.cloud_patches``) with its centre of mass at the cloud's
+centroid, and the hand is the convex hull of each bone's skin (the vertices
+each bone moves most), which PyBullet collides three times faster than the
+whole skin as one concave mesh and which ranked the validation split's
+candidates as well (NOTES.md gives the agreement with the metric and what
+ranking by it buys).
+"""
+from __future__ import annotations
+
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import pybullet
+from scipy.spatial import ConvexHull, QhullError
+
+from t2g_core.geometry.cloud_patches import convex_patches
+from t2g_core.geometry.mesh_io import save_mesh
+from t2g_core.geometry.part_mesh import PartMesh
+from t2g_core.metrics.convex_decomposition import ConvexDecomposition
+from t2g_core.metrics.simulation import (HAND_FRICTION, HAND_RESTITUTION, OBJECT_FRICTION, OBJECT_MASS_KG,
+                                         OBJECT_RESTITUTION, add_object, gravity_vector, measure_fall, reset_world,
+                                         simulate_each)
+
+HOLD_PATCHES = 32  # chosen on val: 16 and 64 patches ranked the candidates no better
+HOLD_STOP_CM = 3.0  # an object that moved this far has fallen: how much further does not matter
+HOLD_LIMIT_CM = 2.0  # a grasp holds when the object moves at most this far (the ground truth's limit)
+
+
+def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, points: np.ndarray,
+                         gravity_dir: Sequence[float] = (0.0, 0.0, -1.0), *, seed: int = 0) -> np.ndarray:
+    """(G,) cm: how far the object of the cloud ``points`` (N, 3) m moves in the simulation test,
+    held by each hand (vertices (G, V, 3) m, in the cloud's frame; ``vertex_bones`` (V,) the bone
+    of each vertex, e.g. its largest skinning weight's), gravity along ``gravity_dir`` in that frame.
+    A fall stops the simulation at ``HOLD_STOP_CM`` (the value is then a little above it); a
+    simulation PyBullet fails counts ``FAILED_SD_CM``."""
+    pts = np.asarray(points, dtype=np.float64)
+    hands = np.asarray(hand_vertices, dtype=np.float64)
+    bones = np.asarray(vertex_bones)
+    gravity = gravity_vector(gravity_dir)
+    centre = pts.mean(0)
+
+    def displacement_m(client: int, hand: np.ndarray) -> float:
+        reset_world(client, gravity)
+        for piece in _bone_hulls(hand[:len(bones)], bones):
+            _add_static(client, piece)
+        body = add_object(client, parts, OBJECT_MASS_KG, OBJECT_FRICTION, OBJECT_RESTITUTION)
+        return measure_fall(client, body, centre, HOLD_STOP_CM / 100.0)
+
+    with tempfile.TemporaryDirectory(prefix="t2g-hold-") as tmp:
+        parts = ConvexDecomposition(save_mesh(_patch_mesh(convex_patches(pts, min(HOLD_PATCHES, len(pts)), seed=seed),
+                                                          centre), Path(tmp) / "patches.obj"), centre)
+        return simulate_each(hands, displacement_m)
+
+
+def _bone_hulls(vertices: np.ndarray, bones: np.ndarray) -> list[np.ndarray]:
+    """The hull vertices (K, 3) m of each bone's vertices (a bone of fewer than four, or all in one
+    plane, is left out)."""
+    out = []
+    for bone in np.unique(bones):
+        skin = vertices[bones == bone]
+        try:
+            out.append(skin[ConvexHull(skin).vertices])
+        except (QhullError, ValueError):
+            continue
+    return out
+
+
+def _add_static(client: int, vertices: np.ndarray) -> None:
+    """A static convex body of ``vertices`` (K, 3) m with the hand's friction and restitution."""
+    shape = pybullet.createCollisionShape(pybullet.GEOM_MESH, vertices=vertices.tolist(), physicsClientId=client)
+    body = pybullet.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=client)
+    pybullet.changeDynamics(body, -1, lateralFriction=HAND_FRICTION, restitution=HAND_RESTITUTION,
+                            physicsClientId=client)
+
+
+def _patch_mesh(pieces: list[tuple[np.ndarray, np.ndarray]], origin: np.ndarray) -> PartMesh:
+    """The pieces as one mesh, a part each (its OBJ has an ``o`` group per part, which PyBullet makes
+    one convex child of), vertices relative to ``origin``."""
+    starts = np.cumsum([0] + [len(v) for v, _ in pieces[:-1]])
+    return PartMesh(np.concatenate([v for v, _ in pieces]) - origin,
+                    np.concatenate([t + s for (_, t), s in zip(pieces, starts)]),
+                    np.concatenate([np.full(len(t), k) for k, (_, t) in enumerate(pieces)]),
+                    tuple(f"patch{k}" for k in range(len(pieces))))

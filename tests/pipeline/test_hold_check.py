@@ -1,0 +1,44 @@
+"""The hold check: the SD test's simulation on a cloud and a hand given bone by bone."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+from t2g_core.errors import InputError
+from t2g_core.pipeline.hold_check import HOLD_STOP_CM, hold_displacement_cm
+from t2g_core.pipeline.scoring import rank_key
+
+
+@pytest.fixture(scope="module")
+def box_cloud():
+    return trimesh.creation.box((0.04, 0.04, 0.04)).sample(1500, seed=0)
+
+
+def _tray(z: float) -> np.ndarray:
+    """A 'hand' of two bones: a 10 x 10 cm plate 5 mm thick, its top at height z, split in two halves (one bone each)."""
+    xy = np.stack(np.meshgrid(np.linspace(-0.05, 0.05, 6), np.linspace(-0.05, 0.05, 6)), -1).reshape(-1, 2)
+    return np.concatenate([np.c_[xy, np.full(len(xy), z)], np.c_[xy, np.full(len(xy), z - 0.005)]])
+
+
+def test_an_object_resting_on_the_hand_stays_and_one_without_support_falls(box_cloud):
+    tray = _tray(-0.0215)
+    bones = (tray[:, 0] > 0).astype(np.int64)
+    held, away = hold_displacement_cm(np.stack([tray, tray + [0.0, 0.0, -0.2]]), bones, box_cloud)
+    assert held < 0.5
+    assert away > HOLD_STOP_CM  # the fall is stopped soon after the limit
+    sideways = hold_displacement_cm(tray[None], bones, box_cloud, gravity_dir=(1.0, 0.0, 0.0))[0]
+    assert sideways > HOLD_STOP_CM  # gravity along +x: the tray below does not hold it
+
+
+def test_bad_gravity_is_refused(box_cloud):
+    tray = _tray(-0.0215)
+    with pytest.raises(InputError, match="gravity"):
+        hold_displacement_cm(tray[None], np.zeros(len(tray), np.int64), box_cloud, gravity_dir=(0.0, 0.0, 0.0))
+
+
+def test_the_ranking_puts_a_grasp_that_holds_first():
+    share, pen, tip = np.array([1.0, 1.0]), np.zeros(2), np.zeros(2)
+    key = rank_key(share, pen, tip, hold_cm=np.array([3.2, 0.1]))
+    assert key[1] > key[0]
+    np.testing.assert_allclose(rank_key(share, pen, tip), [1.0, 1.0])
