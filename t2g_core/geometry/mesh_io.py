@@ -187,15 +187,16 @@ def load_mesh(path: str | Path) -> PartMesh:
 def _write_obj(mesh: PartMesh, path: Path) -> None:
     """OBJ with one ``o`` group per part (faces reordered by part); unlabelled faces come first, ungrouped."""
     lines = ["# written by t2g_core.geometry.mesh_io"]
-    lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in mesh.vertices]
+    # formatted from Python numbers: numpy scalars format the same text several times slower
+    lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in np.asarray(mesh.vertices, np.float64).tolist()]
     faces1 = mesh.faces + 1
     if mesh.face_labels is None:
-        lines += [f"f {a} {b} {c}" for a, b, c in faces1]
+        lines += [f"f {a} {b} {c}" for a, b, c in faces1.tolist()]
     else:
         for k in np.unique(mesh.face_labels):
             if k >= 0:
                 lines.append(f"o {mesh.part_names[k] if k < len(mesh.part_names) else f'part_{k}'}")
-            lines += [f"f {a} {b} {c}" for a, b, c in faces1[mesh.face_labels == k]]
+            lines += [f"f {a} {b} {c}" for a, b, c in faces1[mesh.face_labels == k].tolist()]
     path.write_text("\n".join(lines) + "\n")
 
 

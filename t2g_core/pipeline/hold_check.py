@@ -48,43 +48,44 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
 
     def displacement_m(client: int, hand: np.ndarray) -> float:
         reset_world(client, gravity)
-        for piece in _bone_hulls(hand[:len(bones)], bones):
-            _add_static(client, piece)
-        body = add_object(client, parts, OBJECT_MASS_KG, OBJECT_FRICTION, OBJECT_RESTITUTION)
-        return measure_fall(client, body, centre, HOLD_STOP_CM / 100.0)
+        # Shapes made from vertex lists are never freed by PyBullet (about 1 MB each, even after
+        # resetSimulation); shapes loaded from files are, when its file cache is off.
+        pybullet.setPhysicsEngineParameter(enableFileCaching=0, physicsClientId=client)
+        shape = pybullet.createCollisionShape(
+            pybullet.GEOM_MESH, fileName=str(_pieces_file(_bone_hulls(hand[:len(bones)], bones), np.zeros(3),
+                                                          Path(tmp) / "hand.obj")), physicsClientId=client)
+        body = pybullet.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=client)
+        pybullet.changeDynamics(body, -1, lateralFriction=HAND_FRICTION, restitution=HAND_RESTITUTION,
+                                physicsClientId=client)
+        held = add_object(client, parts, OBJECT_MASS_KG, OBJECT_FRICTION, OBJECT_RESTITUTION)
+        return measure_fall(client, held, centre, HOLD_STOP_CM / 100.0)
 
     with tempfile.TemporaryDirectory(prefix="t2g-hold-") as tmp:
-        parts = ConvexDecomposition(save_mesh(_patch_mesh(convex_patches(pts, min(HOLD_PATCHES, len(pts)), seed=seed),
-                                                          centre), Path(tmp) / "patches.obj"), centre)
+        patches = convex_patches(pts, min(HOLD_PATCHES, len(pts)), seed=seed)
+        parts = ConvexDecomposition(_pieces_file(patches, centre, Path(tmp) / "patches.obj"), centre)
         return simulate_each(hands, displacement_m)
 
 
-def _bone_hulls(vertices: np.ndarray, bones: np.ndarray) -> list[np.ndarray]:
-    """The hull vertices (K, 3) m of each bone's vertices (a bone of fewer than four, or all in one
-    plane, is left out)."""
+def _bone_hulls(vertices: np.ndarray, bones: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The convex hull (vertices (K, 3) m, triangles (T, 3)) of each bone's vertices (a bone of fewer
+    than four, or all in one plane, is left out)."""
     out = []
     for bone in np.unique(bones):
         skin = vertices[bones == bone]
         try:
-            out.append(skin[ConvexHull(skin).vertices])
+            hull = ConvexHull(skin)
         except (QhullError, ValueError):
             continue
+        used, tris = np.unique(hull.simplices, return_inverse=True)
+        out.append((skin[used], tris.reshape(-1, 3)))
     return out
 
 
-def _add_static(client: int, vertices: np.ndarray) -> None:
-    """A static convex body of ``vertices`` (K, 3) m with the hand's friction and restitution."""
-    shape = pybullet.createCollisionShape(pybullet.GEOM_MESH, vertices=vertices.tolist(), physicsClientId=client)
-    body = pybullet.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=client)
-    pybullet.changeDynamics(body, -1, lateralFriction=HAND_FRICTION, restitution=HAND_RESTITUTION,
-                            physicsClientId=client)
-
-
-def _patch_mesh(pieces: list[tuple[np.ndarray, np.ndarray]], origin: np.ndarray) -> PartMesh:
-    """The pieces as one mesh, a part each (its OBJ has an ``o`` group per part, which PyBullet makes
-    one convex child of), vertices relative to ``origin``."""
+def _pieces_file(pieces: list[tuple[np.ndarray, np.ndarray]], origin: np.ndarray, path: Path) -> Path:
+    """An OBJ file of convex pieces, an ``o`` group each (PyBullet makes one convex child of each),
+    vertices relative to ``origin``."""
     starts = np.cumsum([0] + [len(v) for v, _ in pieces[:-1]])
-    return PartMesh(np.concatenate([v for v, _ in pieces]) - origin,
-                    np.concatenate([t + s for (_, t), s in zip(pieces, starts)]),
-                    np.concatenate([np.full(len(t), k) for k, (_, t) in enumerate(pieces)]),
-                    tuple(f"patch{k}" for k in range(len(pieces))))
+    return save_mesh(PartMesh(np.concatenate([v for v, _ in pieces]) - origin,
+                              np.concatenate([t + s for (_, t), s in zip(pieces, starts)]),
+                              np.concatenate([np.full(len(t), k) for k, (_, t) in enumerate(pieces)]),
+                              tuple(f"piece{k}" for k in range(len(pieces)))), path)
