@@ -189,7 +189,7 @@ GRASP_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("candidates_per_grasp", _R.candidates_per_grasp, "grasps optimised per grasp published; the best "
               "are kept (0: the preset's; 1: fastest)", bounds=(0, 8)),
     ParamSpec("hold_check", _R.hold_check, "simulate each candidate holding the object against gravity along -z "
-              "of the cloud's frame and publish the ones that hold first (about 35 ms per candidate)"),
+              "of the cloud's frame and publish the ones that hold first (about 50 ms per candidate)"),
     ParamSpec("seed", _R.seed, "random seed of each request (-1: a new random one each time)",
               bounds=(-1, 2**31 - 1)),
     ParamSpec("cloud_qos", "sensor_data", "QoS of the object_cloud subscription (best effort or reliable)",
