@@ -5,7 +5,7 @@ The metric's simulation (``metrics.simulation``: a static hand, the object at
 VHACD; a request has only its cloud. So here the object is the cloud's convex
 patches (``geometry.cloud_patches``) with its centre of mass at the cloud's
 centroid, and the hand is the convex hull of each bone's skin (the vertices
-each bone moves most), which PyBullet collides three times faster than the
+each bone moves most), which PyBullet simulates in a third of the time of the
 whole skin as one concave mesh and which ranked the validation split's
 candidates as well (NOTES.md gives the agreement with the metric and what
 ranking by it buys).

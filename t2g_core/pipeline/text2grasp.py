@@ -37,11 +37,11 @@ from t2g_core.grasp_set import GraspSet
 from t2g_core.gripper import GripperConfig, gripper_grasps
 from t2g_core.hand import load_hand
 from t2g_core.hand.subset import VertexSubset, spread_vertex_ids
+from t2g_core.metrics.simulation import gravity_vector
 from t2g_core.models.checkpoint import load_checkpoint
 from t2g_core.models.diffusion.sampler import check_guidance, sampling_schedule
 from t2g_core.models.grasp_codec import unpack
 from t2g_core.models.inference import generate_grasps, segment_part, segment_parts
-from t2g_core.metrics.simulation import gravity_vector
 from t2g_core.models.text_encoder import load_text_encoder
 from t2g_core.optim import OptimConfig, build_object_field, optimise_grasps
 from t2g_core.pipeline.checkpoints import checkpoint_path
