@@ -40,11 +40,18 @@ def convex_patches(points: np.ndarray, num_patches: int = 32, *, thickness: floa
             continue
         centred = patch - patch.mean(0)
         flattest = np.linalg.eigh(centred.T @ centred)[1][:, 0]
-        slab = np.concatenate([patch + 0.5 * thickness * flattest, patch - 0.5 * thickness * flattest])
-        try:
-            hull = ConvexHull(slab)
-        except QhullError:  # every point on one line: no solid to make of it
-            continue
-        used, tris = np.unique(hull.simplices, return_inverse=True)
-        pieces.append((slab[used], tris.reshape(-1, 3).astype(np.int64)))
+        piece = hull_piece(np.concatenate([patch + 0.5 * thickness * flattest, patch - 0.5 * thickness * flattest]))
+        if piece is not None:  # None: every point on one line, no solid to make of it
+            pieces.append(piece)
     return pieces
+
+
+def hull_piece(points: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """The convex hull of points (N, 3) m as (its vertices (K, 3) m, triangles (T, 3) int into them), or
+    None when they span no solid (fewer than four, or all in one plane)."""
+    try:
+        hull = ConvexHull(points)
+    except (QhullError, ValueError):
+        return None
+    used, tris = np.unique(hull.simplices, return_inverse=True)
+    return points[used], tris.reshape(-1, 3).astype(np.int64)

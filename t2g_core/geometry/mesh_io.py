@@ -184,7 +184,7 @@ def load_mesh(path: str | Path) -> PartMesh:
     )
 
 
-def _write_obj(mesh: PartMesh, path: Path) -> None:
+def write_obj(mesh: PartMesh, path: Path) -> None:
     """OBJ with one ``o`` group per part (faces reordered by part); unlabelled faces come first, ungrouped."""
     lines = ["# written by t2g_core.geometry.mesh_io"]
     # formatted from Python numbers: numpy scalars format the same text several times slower
@@ -218,7 +218,7 @@ def save_mesh(mesh: PartMesh, path: str | Path) -> Path:
             tm.face_attributes["label"] = labels.astype(np.int32)  # int64 is not a standard PLY type
         path.write_bytes(trimesh.exchange.ply.export_ply(tm, encoding="binary"))
     elif suffix == ".obj":
-        _write_obj(mesh, path)
+        write_obj(mesh, path)
     elif suffix == ".stl":
         tm.export(str(path))
         if labels is not None:

@@ -18,10 +18,9 @@ from pathlib import Path
 
 import numpy as np
 import pybullet
-from scipy.spatial import ConvexHull, QhullError
 
-from t2g_core.geometry.cloud_patches import convex_patches
-from t2g_core.geometry.mesh_io import save_mesh
+from t2g_core.geometry.cloud_patches import convex_patches, hull_piece
+from t2g_core.geometry.mesh_io import write_obj
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.metrics.convex_decomposition import ConvexDecomposition
 from t2g_core.metrics.simulation import (HAND_FRICTION, HAND_RESTITUTION, OBJECT_FRICTION, OBJECT_MASS_KG,
@@ -42,7 +41,7 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
     simulation PyBullet fails counts ``FAILED_SD_CM``."""
     pts = np.asarray(points, dtype=np.float64)
     hands = np.asarray(hand_vertices, dtype=np.float64)
-    bones = np.asarray(vertex_bones)
+    bones = [np.flatnonzero(np.asarray(vertex_bones) == b) for b in np.unique(vertex_bones)]  # vertices per bone
     gravity = gravity_vector(gravity_dir)
     centre = pts.mean(0)
 
@@ -52,8 +51,8 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
         # resetSimulation); shapes loaded from files are, when its file cache is off.
         pybullet.setPhysicsEngineParameter(enableFileCaching=0, physicsClientId=client)
         shape = pybullet.createCollisionShape(
-            pybullet.GEOM_MESH, fileName=str(_pieces_file(_bone_hulls(hand[:len(bones)], bones), np.zeros(3),
-                                                          Path(tmp) / "hand.obj")), physicsClientId=client)
+            pybullet.GEOM_MESH, fileName=str(_pieces_file(_bone_hulls(hand, bones), np.zeros(3), Path(tmp) / "hand.obj")),
+            physicsClientId=client)
         body = pybullet.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=client)
         pybullet.changeDynamics(body, -1, lateralFriction=HAND_FRICTION, restitution=HAND_RESTITUTION,
                                 physicsClientId=client)
@@ -66,26 +65,19 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
         return simulate_each(hands, displacement_m)
 
 
-def _bone_hulls(vertices: np.ndarray, bones: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """The convex hull (vertices (K, 3) m, triangles (T, 3)) of each bone's vertices (a bone of fewer
-    than four, or all in one plane, is left out)."""
-    out = []
-    for bone in np.unique(bones):
-        skin = vertices[bones == bone]
-        try:
-            hull = ConvexHull(skin)
-        except (QhullError, ValueError):
-            continue
-        used, tris = np.unique(hull.simplices, return_inverse=True)
-        out.append((skin[used], tris.reshape(-1, 3)))
-    return out
+def _bone_hulls(vertices: np.ndarray, bones: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The convex hull (``hull_piece``) of each bone's vertices (``bones``: vertex indices per bone); a
+    bone whose vertices span no solid is left out."""
+    return [piece for piece in (hull_piece(vertices[ids]) for ids in bones) if piece is not None]
 
 
 def _pieces_file(pieces: list[tuple[np.ndarray, np.ndarray]], origin: np.ndarray, path: Path) -> Path:
     """An OBJ file of convex pieces, an ``o`` group each (PyBullet makes one convex child of each),
     vertices relative to ``origin``."""
     starts = np.cumsum([0] + [len(v) for v, _ in pieces[:-1]])
-    return save_mesh(PartMesh(np.concatenate([v for v, _ in pieces]) - origin,
-                              np.concatenate([t + s for (_, t), s in zip(pieces, starts)]),
-                              np.concatenate([np.full(len(t), k) for k, (_, t) in enumerate(pieces)]),
-                              tuple(f"piece{k}" for k in range(len(pieces)))), path)
+    mesh = PartMesh(np.concatenate([v for v, _ in pieces]) - origin,
+                    np.concatenate([t + s for (_, t), s in zip(pieces, starts)]),
+                    np.concatenate([np.full(len(t), k) for k, (_, t) in enumerate(pieces)]),
+                    tuple(f"piece{k}" for k in range(len(pieces))))
+    write_obj(mesh, path)
+    return path
