@@ -49,9 +49,10 @@ class RequestOptions:
     fields of those names, metres; a Franka Hand by default): its widest opening, finger
     length, palm distance behind the grasp centre, and the segmenter confidence under which
     a closing point does not count as on the named part.
-    ``hold_check``: simulate each candidate holding the object against gravity along -z of the
-    cloud's frame (``Text2Grasp.synthesize``'s ``hold_check``; publish clouds in a frame whose z
-    points up, e.g. the robot's base) and rank the grasps that hold first.
+    ``hold_check``: simulate each candidate holding the object against gravity along ``gravity``,
+    a direction in the cloud's frame (``Text2Grasp.synthesize``'s ``hold_check`` and ``gravity``;
+    the default -z suits a frame whose z points up, e.g. the robot's base), and rank the grasps
+    that hold first.
     """
 
     num_grasps: int = 20
@@ -60,6 +61,7 @@ class RequestOptions:
     opt_iterations: int = -1
     candidates_per_grasp: int = 0
     hold_check: bool = False
+    gravity: tuple[float, float, float] = (0.0, 0.0, -1.0)
     seed: int = -1
     max_points: int = 2_000_000
     max_cloud_age_s: float = 1.0
@@ -106,6 +108,7 @@ class RequestOptions:
             out["candidates_per_grasp"] = self.candidates_per_grasp
         if self.hold_check:
             out["hold_check"] = True
+            out["gravity"] = self.gravity
         return out
 
 

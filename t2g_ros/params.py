@@ -9,7 +9,9 @@ bounds and any ``check`` function, and rejects a bad value with a reason the
 caller sees (``SetParametersResult.reason``). Installed before declaring, the
 callback checks the values given at start too (a bad one stops the node).
 Float parameters also take integers (``-p max_cloud_age_s:=2``, which ROS
-reads as an integer); :func:`values` gives them as floats.
+reads as an integer); :func:`values` gives them as floats. A parameter whose
+default is a tuple of floats is a fixed-length vector (``-p gravity:=[0.0,1.0,0.0]``,
+integers accepted too), given as a tuple of floats.
 """
 from __future__ import annotations
 
@@ -23,14 +25,16 @@ from rclpy.parameter import Parameter
 from msg_adapters.grasp_markers import COLOR_BY
 from msg_adapters.grasp_request import RequestOptions
 from t2g_core.errors import InputError
+from t2g_core.metrics.simulation import gravity_vector
 from t2g_ros.qos import CLOUD
 
-Value = Union[bool, int, float, str]
+Value = Union[bool, int, float, str, tuple[float, ...]]
 
 
 @dataclass(frozen=True)
 class ParamSpec:
-    """One parameter: its default fixes its type (int, float, str or bool).
+    """One parameter: its default fixes its type (int, float, str, bool, or a tuple of floats: a
+    vector of that length).
 
     bounds: inclusive (low, high) for int and float parameters. choices: the
     allowed strings. check: extra test, returns a reason for a bad value or
@@ -45,10 +49,20 @@ class ParamSpec:
     read_only: bool = False
     check: Callable[[Value], str | None] | None = None
 
+    @property
+    def is_vector(self) -> bool:
+        return isinstance(self.default, tuple)
+
+    def coerce(self, value: Any) -> Value:
+        """An accepted value as this parameter's type: floats (and vectors of them) as floats."""
+        if self.is_vector:
+            return tuple(float(x) for x in value)
+        return float(value) if isinstance(self.default, float) else value
+
     def descriptor(self) -> ParameterDescriptor:
-        # Floats are dynamically typed so that integers are accepted; on_set keeps them numbers.
+        # Floats and vectors are dynamically typed so that integers are accepted; on_set keeps them numbers.
         d = ParameterDescriptor(name=self.name, description=self.description, read_only=self.read_only,
-                                dynamic_typing=isinstance(self.default, float))
+                                dynamic_typing=isinstance(self.default, (float, tuple)))
         if self.choices:
             d.additional_constraints = f"one of: {', '.join(self.choices)}"
         if self.bounds is not None:
@@ -60,8 +74,12 @@ class ParamSpec:
         return d
 
     def reason(self, value: Value) -> str | None:
-        """Why ``value`` is refused (choices, float type and bounds, check), or None."""
-        if isinstance(self.default, float):
+        """Why ``value`` is refused (choices, float type and bounds, vector length, check), or None."""
+        if self.is_vector:
+            if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != len(self.default) \
+                    or any(isinstance(x, bool) or not isinstance(x, (int, float)) for x in value):
+                return f"{self.name} must be a list of {len(self.default)} numbers, got {value!r}"
+        elif isinstance(self.default, float):
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 return f"{self.name} must be a number, got {value!r}"
             if self.bounds is not None and not self.bounds[0] <= value <= self.bounds[1]:
@@ -73,14 +91,14 @@ class ParamSpec:
     def refusal(self, value: Value) -> str | None:
         """As :meth:`reason`, plus the checks rclpy makes on a node (type, integer bounds)."""
         kind = float if isinstance(self.default, float) else type(self.default)
-        if kind is not float and (type(value) is not kind):
+        if kind not in (float, tuple) and (type(value) is not kind):
             return f"{self.name} must be of type {kind.__name__}, got {value!r}"
         if kind is int and self.bounds is not None and not self.bounds[0] <= value <= self.bounds[1]:
             return f"{self.name} must be in {int(self.bounds[0])}..{int(self.bounds[1])}, got {value!r}"
         return self.reason(value)
 
     def help_line(self) -> str:
-        kind = type(self.default).__name__
+        kind = f"float[{len(self.default)}]" if self.is_vector else type(self.default).__name__
         limits = ""
         if self.choices:
             limits = f", one of {'|'.join(self.choices)}"
@@ -122,13 +140,13 @@ def declare(node: Node, specs: Sequence[ParamSpec], joint: JointCheck | None = N
         return SetParametersResult(successful=True)
 
     node.add_on_set_parameters_callback(on_set)
-    node.declare_parameters("", [(s.name, s.default, s.descriptor()) for s in specs])
+    node.declare_parameters("", [(s.name, list(s.default) if s.is_vector else s.default, s.descriptor())
+                                 for s in specs])
 
 
 def values(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Value]:
-    """The current value of every parameter, by name (float parameters as floats)."""
-    out = {s.name: node.get_parameter(s.name).value for s in specs}
-    return {k: float(v) if isinstance(s.default, float) else v for (k, v), s in zip(out.items(), specs)}
+    """The current value of every parameter, by name (float parameters as floats, vectors as tuples)."""
+    return {s.name: s.coerce(node.get_parameter(s.name).value) for s in specs}
 
 
 def help_text(node_name: str, specs: Sequence[ParamSpec]) -> str:
@@ -151,12 +169,20 @@ def checked(specs: Sequence[ParamSpec], values: Mapping[str, Any]) -> dict[str, 
         why = spec.refusal(value)
         if why:
             raise InputError(why)
-        out[name] = float(value) if isinstance(spec.default, float) else value
+        out[name] = spec.coerce(value)
     return out
 
 
 def _frame_id(value: Any) -> str | None:
     return None if value.strip() else "default_frame_id must not be empty"
+
+
+def _gravity(value: Any) -> str | None:
+    try:
+        gravity_vector(value)
+    except InputError:
+        return f"gravity must be a non-zero, finite direction, got {list(value)!r}"
+    return None
 
 
 def grasp_joint_check(values: Mapping[str, Value]) -> str | None:
@@ -188,8 +214,10 @@ GRASP_PARAMS: tuple[ParamSpec, ...] = (
               bounds=(-1, 1000)),
     ParamSpec("candidates_per_grasp", _R.candidates_per_grasp, "grasps optimised per grasp published; the best "
               "are kept (0: the preset's; 1: fastest)", bounds=(0, 8)),
-    ParamSpec("hold_check", _R.hold_check, "simulate each candidate holding the object against gravity along -z "
-              "of the cloud's frame and publish the ones that hold first (about 50 ms per candidate)"),
+    ParamSpec("hold_check", _R.hold_check, "simulate each candidate holding the object against gravity and "
+              "publish the ones that hold first (about 50 ms per candidate)"),
+    ParamSpec("gravity", _R.gravity, "direction of gravity in the cloud's frame, for hold_check (any length; "
+              "a camera optical frame held level: [0.0, 1.0, 0.0])", check=_gravity),
     ParamSpec("seed", _R.seed, "random seed of each request (-1: a new random one each time)",
               bounds=(-1, 2**31 - 1)),
     ParamSpec("cloud_qos", "sensor_data", "QoS of the object_cloud subscription (best effort or reliable)",

@@ -39,14 +39,20 @@ def test_run_writes_results_with_the_cloud_header(tmp_path, demo_script, bags, p
     assert all(r[2] >= t_prompt for r in records if r[0].startswith("/grasps/"))
 
 
-def test_the_hold_check_setting_reaches_every_grasp(tmp_path, demo_script, bags, pipe):
+def test_the_hold_check_settings_reach_every_grasp(tmp_path, demo_script, bags, pipe):
     bag = demo_script.write_demo_bag(tmp_path / "in")
-    assert run_bag(bag, tmp_path / "out", pipe, hold_check=True, **FAST).ok == 1
-    records, _ = bags.read(tmp_path / "out")
-    res = json.loads(from_cdr(next(r[3] for r in records if r[0] == "/grasps/result"), String).data)
-    assert all(g["scores"]["hold_cm"] >= 0.0 for g in res["grasps"]) and "hold" in res["timings"]
+    held = {}
+    for name, down in (("down", None), ("sideways", [1, 0, 0])):  # None: the default, -z
+        assert run_bag(bag, tmp_path / name, pipe, hold_check=True, gravity=down, **FAST).ok == 1
+        records, _ = bags.read(tmp_path / name)
+        res = json.loads(from_cdr(next(r[3] for r in records if r[0] == "/grasps/result"), String).data)
+        assert all(g["scores"]["hold_cm"] >= 0.0 for g in res["grasps"]) and "hold" in res["timings"]
+        held[name] = sorted(g["scores"]["hold_cm"] for g in res["grasps"])
+    assert held["down"] != held["sideways"]  # the same grasps (seed 0), simulated along another gravity
     with pytest.raises(InputError, match="hold_check"):
         run_bag(bag, tmp_path / "out2", pipe, hold_check="yes")
+    with pytest.raises(InputError, match="gravity must be a non-zero"):
+        run_bag(bag, tmp_path / "out3", pipe, hold_check=True, gravity=(0, 0, 0))
 
 
 def test_prompt_without_cloud_gives_an_error_result(tmp_path, demo_script, bags, pipe):

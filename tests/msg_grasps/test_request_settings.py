@@ -13,9 +13,10 @@ def test_defaults_ask_for_the_fast_preset_and_the_default_gripper():
 
 def test_set_values_override_the_preset():
     opts = RequestOptions(preset="paper", diffusion_steps=20, opt_iterations=0, candidates_per_grasp=1,
-                          hold_check=True)
+                          hold_check=True, gravity=(0.0, 1.0, 0.0))
     assert opts.pipeline_settings == {"preset": "paper", "diffusion_steps": 20, "opt_iterations": 0,
-                                      "candidates_per_grasp": 1, "hold_check": True, "gripper": GripperConfig()}
+                                      "candidates_per_grasp": 1, "hold_check": True, "gravity": (0.0, 1.0, 0.0),
+                                      "gripper": GripperConfig()}
     assert RequestOptions(preset="paper").pipeline_settings == {"preset": "paper", "gripper": GripperConfig()}
 
 

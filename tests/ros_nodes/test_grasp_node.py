@@ -338,6 +338,8 @@ REFUSED = [  # (name, value, reason pattern)
     ("default_frame_id", "  ", r"must not be empty"),
     ("hand", "mano", r"read-only"),
     ("seed", "seven", r"(?i)type"),
+    ("gravity", [0.0, 0.0, 0.0], r"gravity must be a non-zero"),
+    ("gravity", [0.0, -1.0], r"gravity must be a list of 3 numbers"),
     # fine alone, impossible with the default palm offset (0.045 m): the palm past the fingertips
     ("gripper_finger_depth", 0.02, r"palm_offset .* must lie between 0 and finger_depth"),
 ]

@@ -122,6 +122,30 @@ def test_a_joint_check_refuses_bad_start_values(context_for):
         params.declare(node, SPECS, _no_more_than_count)
 
 
+DOWN = ParamSpec("down", (0.0, 0.0, -1.0), "where", check=lambda v: None if any(v) else "down must not be zero")
+
+
+@pytest.mark.parametrize("value,expected", [
+    ([0, 1, 0], None), ((0.5, 0.0, -1.0), None), ([0.0, 0.0], "must be a list of 3 numbers"),
+    ("0 0 1", "must be a list of 3 numbers"), ([True, 0.0, 0.0], "must be a list of 3 numbers"),
+    ([0.0, 0.0, 0.0], "down must not be zero"),
+])
+def test_a_vector_parameter_takes_that_many_numbers(value, expected):
+    got = DOWN.refusal(value)
+    assert got == expected if expected is None else expected in got
+
+
+def test_a_vector_parameter_on_a_node(context_for):
+    node = context_for("-p", "down:=[0, 1, 0]")  # integers for floats, as ROS reads them
+    params.declare(node, (DOWN,))
+    assert params.values(node, (DOWN,)) == {"down": (0.0, 1.0, 0.0)}
+    assert not node.set_parameters([Parameter("down", value=[0.0, 0.0, 0.0])])[0].successful
+    assert node.set_parameters([Parameter("down", value=[1.0, 0.0, 0.0])])[0].successful
+    assert params.values(node, (DOWN,)) == {"down": (1.0, 0.0, 0.0)}
+    assert params.checked((DOWN,), {"down": [0, 0, 2]}) == {"down": (0.0, 0.0, 2.0)}
+    assert "down (float[3], default (0.0, 0.0, -1.0))" in params.help_text("n", (DOWN,))
+
+
 def test_the_grasp_node_refuses_an_impossible_gripper(context_for):
     node = context_for()
     params.declare(node, params.GRASP_PARAMS, params.grasp_joint_check)
