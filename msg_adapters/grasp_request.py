@@ -53,6 +53,8 @@ class RequestOptions:
     a direction in the cloud's frame (``Text2Grasp.synthesize``'s ``hold_check`` and ``gravity``;
     the default -z suits a frame whose z points up, e.g. the robot's base), and rank the grasps
     that hold first.
+    ``top_up``: a second round of candidates when too few of the first touch the named part
+    (``Text2Grasp.synthesize``'s ``top_up``).
     """
 
     num_grasps: int = 20
@@ -62,6 +64,7 @@ class RequestOptions:
     candidates_per_grasp: int = 0
     hold_check: bool = False
     gravity: tuple[float, float, float] = (0.0, 0.0, -1.0)
+    top_up: bool = True
     seed: int = -1
     max_points: int = 2_000_000
     max_cloud_age_s: float = 1.0
@@ -109,6 +112,8 @@ class RequestOptions:
         if self.hold_check:
             out["hold_check"] = True
             out["gravity"] = self.gravity
+        if not self.top_up:
+            out["top_up"] = False
         return out
 
 

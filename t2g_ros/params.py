@@ -218,6 +218,8 @@ GRASP_PARAMS: tuple[ParamSpec, ...] = (
               "publish the ones that hold first (about 50 ms per candidate)"),
     ParamSpec("gravity", _R.gravity, "direction of gravity in the cloud's frame, for hold_check (any length; "
               "a camera optical frame held level: [0.0, 1.0, 0.0])", check=_gravity),
+    ParamSpec("top_up", _R.top_up, "a second round of candidates when too few of the first touch the named part "
+              "(small parts: twice the time, more grasps on them)"),
     ParamSpec("seed", _R.seed, "random seed of each request (-1: a new random one each time)",
               bounds=(-1, 2**31 - 1)),
     ParamSpec("cloud_qos", "sensor_data", "QoS of the object_cloud subscription (best effort or reliable)",

@@ -84,6 +84,9 @@ def register(sub) -> None:
                    "the ones that hold first; the result's scores get hold_cm")
     p.add_argument("--gravity", type=float, nargs=3, default=(0.0, 0.0, -1.0), metavar=("X", "Y", "Z"),
                    help="direction of gravity in the input's frame, for --hold-check (default 0 0 -1)")
+    p.add_argument("--no-top-up", dest="top_up", action="store_false",
+                   help="no second round of candidates when too few of the first touch the named part (faster "
+                   "on small parts, fewer grasps on them)")
     p.set_defaults(func=run_synthesize)
     s = sub.add_parser("segment", help="the part a prompt names, as a per-point mask (TextSegNet)")
     add_input_args(s)
@@ -101,7 +104,7 @@ def run_synthesize(args) -> int:
     points = load_input(args)
     gs = load_pipeline(args).synthesize(points, args.prompt, args.num, seed=args.seed, category=args.category,
                                           guidance=args.guidance, gripper=gripper, hold_check=args.hold_check,
-                                          gravity=args.gravity)
+                                          gravity=args.gravity, top_up=args.top_up)
     out = Path(args.out)
     png = render_grasps(gs, out / "grasps.png", top=args.top, gripper=args.gripper)
     glb = export_grasps_glb(gs, out / "grasps.glb", top=args.top, gripper=args.gripper)

@@ -107,6 +107,10 @@ class PipelineConfig:
     # per candidate on one core, so off by default.
     hold_check: bool = False
     gravity: tuple[float, float, float] = (0.0, 0.0, -1.0)
+    # When fewer candidates than grasps asked for touch the named part most (by the segmenter's
+    # labels), one more round of as many candidates is made and ranked with the first: small
+    # parts (a bottle's neck) get twice the candidates, parts the first round finds cost nothing.
+    top_up: bool = True
 
     def __post_init__(self) -> None:
         gravity_vector(self.gravity)
@@ -177,7 +181,8 @@ class Text2Grasp:
                    canonical_prompt: bool | None = None, candidates_per_grasp: int | None = None,
                    preset: str | None = None, eta: float | None = None,
                    guidance: float | None = None, gripper: GripperConfig | None = None,
-                   hold_check: bool | None = None, gravity: ArrayLike | None = None) -> GraspSet:
+                   hold_check: bool | None = None, gravity: ArrayLike | None = None,
+                   top_up: bool | None = None) -> GraspSet:
         """Grasps for ``prompt`` on ``points`` (N, 3) m, any frame; ranked best first (see scoring.rank_key).
 
         ``category`` is a hint when the prompt does not name the object. ``preset`` ("fast",
@@ -186,7 +191,9 @@ class Text2Grasp:
         ``candidates_per_grasp`` and ``canonical_prompt`` then override single ``PipelineConfig``
         fields of those names; ``gripper`` is the gripper of this call's gripper grasps (None: the
         config's, which may be none). ``hold_check`` simulates each candidate held against gravity
-        (along ``gravity``, in the frame of ``points``) and ranks those that hold first.
+        (along ``gravity``, in the frame of ``points``) and ranks those that hold first. ``top_up``
+        (None: the config's) makes a second round of candidates when fewer of the first touch the
+        named part most than ``num_grasps`` (``PipelineConfig.top_up``).
         Raises ``InputError`` for bad input (message says what to change).
         """
         if not isinstance(num_grasps, (int, np.integer)) or not 1 <= int(num_grasps) <= 1024:
@@ -215,10 +222,13 @@ class Text2Grasp:
         if not isinstance(hold, (bool, np.bool_)):
             raise InputError(f"hold_check must be true or false, got {hold!r}")
         down = tuple(gravity_vector(config.gravity if gravity is None else gravity))
+        more = config.top_up if top_up is None else top_up
+        if not isinstance(more, (bool, np.bool_)):
+            raise InputError(f"top_up must be true or false, got {more!r}")
         with self._lock, _intra_op_threads(self.config.num_threads):
             return self._run(points, prompt, int(num_grasps), seed, category, optim, sampling, canonical_prompt,
                              int(candidates), self.config.gripper if gripper is None else gripper,
-                             down if hold else None)
+                             down if hold else None, bool(more))
 
     def segment(self, points: ArrayLike, prompt: str, *, category: str | None = None, seed: int | None = None,
                 canonical_prompt: bool | None = None) -> PartMask:
@@ -236,7 +246,7 @@ class Text2Grasp:
     def _run(self, points, prompt, num, seed, category, optim: OptimConfig,
              sampling: tuple[int | None, float, float | None],
              canonical: bool | None, candidates: int, gripper_config: GripperConfig | None,
-             gravity: tuple[float, float, float] | None) -> GraspSet:
+             gravity: tuple[float, float, float] | None, top_up: bool) -> GraspSet:
         start = time.perf_counter()
         timings: dict[str, float] = {}
         clock = _Clock(timings)
@@ -268,9 +278,37 @@ class Text2Grasp:
         clock.lap("wait")
         timings.update(side_timings)
 
+        judged = self._judge(g, field, optim, sub, labels, part_names, part, part_prob, gravity, clock)
+        if optimising and top_up and int((judged.scores["contact_part"] == part).sum()) < num:
+            began = time.perf_counter()
+            more = generate_grasps(self.generator, self.text_encoder, pts, words, made,
+                                   seed=None if seed is None else (seed + 1) % 2**31, steps=sampling[0],
+                                   eta=sampling[1], guidance=sampling[2], hand=self.hand)
+            g = {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(more).items()}
+            judged = judged.join(self._judge(g, field, optim, sub, labels, part_names, part, part_prob, gravity,
+                                             _Clock({})))
+            timings["top_up"] = time.perf_counter() - began
+            clock.restart()
+        order = np.argsort(-judged.scores["score"], kind="stable")[:num]  # the best num of the candidates
+        o = torch.as_tensor(order, device=self.device)
+        vertices, joints = judged.vertices[o].cpu().numpy(), judged.joints[o].cpu().numpy()
+        gripper = None if gripper_config is None else gripper_grasps(
+            vertices, joints, sub, labels, part_names, part, field, gripper_config, part_probability=part_prob)
+        clock.lap("gripper")
+        timings["total"] = time.perf_counter() - start  # wall time: segment and field overlap diffusion
+        return GraspSet(
+            pose=judged.pose[o].cpu().numpy(), betas=judged.betas[o].cpu().numpy(),
+            transl=judged.transl[o].cpu().numpy(), fingers=judged.fingers[order], vertices=vertices,
+            faces=self.hand.faces_np, joints=joints, scores={k: v[order] for k, v in judged.scores.items()},
+            prompt=prompt, part=part, category=category, hand=self.hand.name, timings=timings,
+            points=sub, point_labels=labels, point_part_names=part_names, gripper=gripper,
+        )
+
+    def _judge(self, g: dict[str, torch.Tensor], field, optim: OptimConfig, sub, labels, part_names, part,
+               part_prob, gravity, clock: "_Clock") -> "_Candidates":
+        """Optimise, skin, hold-check (with ``gravity``) and score the candidates ``g``."""
         res = optimise_grasps(self._skin, g["pose"], g["betas"], g["transl"], g["fingers"], field, optim)
         clock.lap("optimise")
-
         with torch.no_grad():
             out = self.hand(res.pose, res.betas, res.transl)
         fingers = g["fingers"].cpu().numpy().astype(np.int8)
@@ -280,21 +318,8 @@ class Text2Grasp:
             clock.lap("hold")
         scores = score_grasps(out.vertices, self.hand.tip_vertex_ids, fingers, sub, labels, part_names, part, field,
                               part_probability=part_prob, hold_cm=hold_cm)
-        order = np.argsort(-scores["score"], kind="stable")[:num]  # the best num of the candidates
         clock.lap("score")
-        gripper = None if gripper_config is None else gripper_grasps(
-            out.vertices.cpu().numpy()[order], out.joints.cpu().numpy()[order], sub, labels, part_names, part,
-            field, gripper_config, part_probability=part_prob)
-        clock.lap("gripper")
-        timings["total"] = time.perf_counter() - start  # wall time: segment and field overlap diffusion
-        o = torch.as_tensor(order, device=self.device)
-        return GraspSet(
-            pose=res.pose[o].cpu().numpy(), betas=res.betas[o].cpu().numpy(), transl=res.transl[o].cpu().numpy(),
-            fingers=fingers[order], vertices=out.vertices[o].cpu().numpy(), faces=self.hand.faces_np,
-            joints=out.joints[o].cpu().numpy(), scores={k: v[order] for k, v in scores.items()},
-            prompt=prompt, part=part, category=category, hand=self.hand.name, timings=timings,
-            points=sub, point_labels=labels, point_part_names=part_names, gripper=gripper,
-        )
+        return _Candidates(res.pose, res.betas, res.transl, fingers, out.vertices, out.joints, scores)
 
     def _part_field(self, sub, pts, prompt, category, part, parts, seed, timings: dict[str, float]):
         """Labels, part names and the named part's probability of ``sub`` (``_segment``; in the frame
@@ -426,6 +451,27 @@ def _done(value) -> Future:
     future: Future = Future()
     future.set_result(value)
     return future
+
+
+@dataclass(frozen=True)
+class _Candidates:
+    """Judged candidates: hand parameters, fingers (G, 5), skins and joints (m) and scores (G,)."""
+
+    pose: torch.Tensor
+    betas: torch.Tensor
+    transl: torch.Tensor
+    fingers: np.ndarray
+    vertices: torch.Tensor
+    joints: torch.Tensor
+    scores: dict[str, np.ndarray]
+
+    def join(self, other: "_Candidates") -> "_Candidates":
+        """These candidates followed by ``other``'s."""
+        return _Candidates(*(torch.cat([a, b]) for a, b in ((self.pose, other.pose), (self.betas, other.betas),
+                                                             (self.transl, other.transl))),
+                           np.concatenate([self.fingers, other.fingers]),
+                           torch.cat([self.vertices, other.vertices]), torch.cat([self.joints, other.joints]),
+                           {k: np.concatenate([v, other.scores[k]]) for k, v in self.scores.items()})
 
 
 class _Clock:

@@ -18,6 +18,7 @@ def test_set_values_override_the_preset():
                                       "candidates_per_grasp": 1, "hold_check": True, "gravity": (0.0, 1.0, 0.0),
                                       "gripper": GripperConfig()}
     assert RequestOptions(preset="paper").pipeline_settings == {"preset": "paper", "gripper": GripperConfig()}
+    assert RequestOptions(top_up=False).pipeline_settings["top_up"] is False
 
 
 def test_the_gripper_settings_make_the_gripper():

@@ -56,8 +56,9 @@ def test_the_best_of_the_candidates_are_returned(mug_cloud):
     one.config = replace(one.config, candidates_per_grasp=1)
     many = Text2Grasp(one.hand, one.generator, one.segnet, one.text_encoder,
                       replace(one.config, candidates_per_grasp=3), meta=one.meta)
-    every = one.synthesize(mug_cloud, "grasp the handle of the mug", 12, seed=1, **FAST)  # ranked
-    best = many.synthesize(mug_cloud, "grasp the handle of the mug", 4, seed=1, **FAST)   # 4 of those 12
+    # no second round (top_up), so the 12 candidates are the same ones
+    every = one.synthesize(mug_cloud, "grasp the handle of the mug", 12, seed=1, top_up=False, **FAST)  # ranked
+    best = many.synthesize(mug_cloud, "grasp the handle of the mug", 4, seed=1, top_up=False, **FAST)  # 4 of those
     assert len(best) == 4
     np.testing.assert_allclose(best.pose, every.pose[:4], atol=1e-5)
     np.testing.assert_allclose(best.scores["score"], every.scores["score"][:4], atol=1e-6)
@@ -67,6 +68,23 @@ def test_the_best_of_the_candidates_are_returned(mug_cloud):
     np.testing.assert_allclose(c.pose, d.pose, atol=1e-6)
     with pytest.raises(InputError, match="candidates_per_grasp"):
         one.synthesize(mug_cloud, "grasp the handle of the mug", 4, candidates_per_grasp=0)
+
+
+def test_a_second_round_of_candidates_when_too_few_touch_the_part(pipe, mug_cloud):
+    once = pipe.synthesize(mug_cloud, "grasp the handle of the mug", 12, seed=1, candidates_per_grasp=1,
+                           top_up=False, **FAST)
+    assert (once.scores["contact_part"] != "handle").any() and "top_up" not in once.timings
+    twice = pipe.synthesize(mug_cloud, "grasp the handle of the mug", 12, seed=1, candidates_per_grasp=1, **FAST)
+    assert "top_up" in twice.timings  # some of the first 12 missed the handle: 12 more were made
+    # the best 12 of the 24, the first 12 among them: each rank scores at least as well as before
+    assert np.all(twice.scores["score"] >= once.scores["score"] - 1e-9)
+    assert not np.allclose(twice.pose, once.pose)  # and some of the second round made it
+    assert (twice.scores["contact_part"] == "handle").sum() >= (once.scores["contact_part"] == "handle").sum()
+    # enough on the body in the first round: no second one
+    body = pipe.synthesize(mug_cloud, "hold the mug by its body", 2, seed=1, candidates_per_grasp=3, **FAST)
+    assert (body.scores["contact_part"] == "body").all() and "top_up" not in body.timings
+    with pytest.raises(InputError, match="top_up"):
+        pipe.synthesize(mug_cloud, "grasp the handle of the mug", 3, top_up="no")
 
 
 def test_follows_a_rigid_motion_of_the_cloud(pipe, mug_cloud):
