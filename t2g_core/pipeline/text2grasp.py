@@ -6,8 +6,10 @@ from the prompt), ``segment`` (TextSegNet: a part mask per part of the
 category, or named part vs. rest when the category is unknown), ``field``
 (distance fields of the cloud for the optimiser), ``diffusion``
 (TextGraspDiff or the VAE proposes coarse grasps in the input frame),
-``optimise`` (text-guided contact optimisation), ``score`` (full hand mesh,
-scores, ranking), ``gripper`` (a parallel-jaw grasp per hand grasp); ``wait`` (diffusion done, segment and field not yet) and
+``optimise`` (text-guided contact optimisation), ``hold`` (the opt-in hold
+check), ``score`` (full hand mesh, scores), ``top_up`` (the whole second round
+of candidates, when one is made), ``gripper`` (ranking, a parallel-jaw grasp
+per hand grasp); ``wait`` (diffusion done, segment and field not yet) and
 ``total`` (wall time of the call). ``segment`` and ``field`` run on a second
 thread while the diffusion samples (``parallel_stages``), so the stages add up
 to more than the total. Everything stays in the input frame, metres.
@@ -22,7 +24,7 @@ import contextlib
 import threading
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 import torch
@@ -222,13 +224,13 @@ class Text2Grasp:
         if not isinstance(hold, (bool, np.bool_)):
             raise InputError(f"hold_check must be true or false, got {hold!r}")
         down = tuple(gravity_vector(config.gravity if gravity is None else gravity))
-        more = config.top_up if top_up is None else top_up
-        if not isinstance(more, (bool, np.bool_)):
-            raise InputError(f"top_up must be true or false, got {more!r}")
+        second = config.top_up if top_up is None else top_up
+        if not isinstance(second, (bool, np.bool_)):
+            raise InputError(f"top_up must be true or false, got {second!r}")
         with self._lock, _intra_op_threads(self.config.num_threads):
             return self._run(points, prompt, int(num_grasps), seed, category, optim, sampling, canonical_prompt,
                              int(candidates), self.config.gripper if gripper is None else gripper,
-                             down if hold else None, bool(more))
+                             down if hold else None, bool(second))
 
     def segment(self, points: ArrayLike, prompt: str, *, category: str | None = None, seed: int | None = None,
                 canonical_prompt: bool | None = None) -> PartMask:
@@ -467,11 +469,11 @@ class _Candidates:
 
     def join(self, other: "_Candidates") -> "_Candidates":
         """These candidates followed by ``other``'s."""
-        return _Candidates(*(torch.cat([a, b]) for a, b in ((self.pose, other.pose), (self.betas, other.betas),
-                                                             (self.transl, other.transl))),
-                           np.concatenate([self.fingers, other.fingers]),
-                           torch.cat([self.vertices, other.vertices]), torch.cat([self.joints, other.joints]),
-                           {k: np.concatenate([v, other.scores[k]]) for k, v in self.scores.items()})
+        def cat(a, b):
+            return torch.cat([a, b]) if isinstance(a, torch.Tensor) else np.concatenate([a, b])
+
+        arrays = [cat(getattr(self, f.name), getattr(other, f.name)) for f in fields(self) if f.name != "scores"]
+        return _Candidates(*arrays, {k: cat(v, other.scores[k]) for k, v in self.scores.items()})
 
 
 class _Clock:
