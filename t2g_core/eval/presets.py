@@ -21,6 +21,7 @@ class EvalPreset:
     (T = 100, 200 iterations); guidance: None keeps the diffusion checkpoint's;
     candidates_per_grasp: None keeps the settings preset's. hold_check: the pipeline's hold check
     on (``PipelineConfig.hold_check``; gravity along the canonical frame's -z, as the SD test's).
+    top_up: the pipeline's second round of candidates (None keeps ``PipelineConfig.top_up``).
     input_points: points sampled from each mesh
     as the input cloud. picture_objects: objects shown in the picture.
     data_dir: the dataset folder read when neither ``--data`` nor
@@ -40,6 +41,7 @@ class EvalPreset:
     guidance: float | None = None
     candidates_per_grasp: int | None = None
     hold_check: bool = False
+    top_up: bool | None = None
     input_points: int = 2048
     picture_objects: int = 4
     data_dir: str = "data_cache/default"

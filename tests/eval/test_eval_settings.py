@@ -46,3 +46,18 @@ def test_one_preset_keeps_the_row_names_and_val_reads_the_val_split(eval_data, c
         run_eval(eval_data, preset=cfg, rows=("Ours_template",), checkpoints=checkpoints, split="unseen")
     with pytest.raises(InputError, match="turbo"):
         run_eval(eval_data, preset=cfg, rows=("Ours_template",), checkpoints=checkpoints, settings=("turbo",))
+
+
+def test_no_top_up_runs_the_model_rows_without_a_second_round(eval_data, checkpoints, capsys):
+    args = ["eval", "--data", str(eval_data), "--checkpoints", str(checkpoints), "--rows", "Ours_template",
+            "--objects", "1", "--grasps", "12", "--opt-iterations", "3", "--diffusion-steps", "5",
+            "--candidates-per-grasp", "1", "--skip", "sd,gripper", "--no-progress", "--json", "-"]
+    runs = {}
+    for name, extra in (("default", []), ("off", ["--no-top-up"])):
+        assert main(args + extra) == 0
+        runs[name] = json.loads(capsys.readouterr().out)
+    assert runs["default"]["meta"]["preset_config"]["top_up"] is None  # the pipeline's own setting: on
+    assert runs["off"]["meta"]["preset_config"]["top_up"] is False
+    stages = {k: v["stage_s"] for k, v in ((n, r["meta"]["rows"]["Ours_template"]) for n, r in runs.items())}
+    # 12 rough grasps (3 iterations, one candidate each): some request finds too few on its part
+    assert "top_up" in stages["default"] and "top_up" not in stages["off"]

@@ -339,6 +339,7 @@ REFUSED = [  # (name, value, reason pattern)
     ("hand", "mano", r"read-only"),
     ("seed", "seven", r"(?i)type"),
     ("gravity", [0.0, 0.0, 0.0], r"gravity must be a non-zero"),
+    ("top_up", "no", r"(?i)type"),
     ("gravity", [0.0, -1.0], r"gravity must be a list of 3 numbers"),
     # fine alone, impossible with the default palm offset (0.045 m): the palm past the fingertips
     ("gripper_finger_depth", 0.02, r"palm_offset .* must lie between 0 and finger_depth"),
@@ -415,13 +416,14 @@ def test_run_time_parameter_changes_are_validated(probe, name, value, pattern):
 
 
 def test_accepted_parameter_changes_take_effect(probe, object_points):
-    results = probe.set_params(NODE, {"num_grasps": 3, "max_cloud_age_s": 5, "marker_color_by": "score"})
+    results = probe.set_params(NODE, {"num_grasps": 3, "max_cloud_age_s": 5, "marker_color_by": "score",
+                                      "top_up": False})
     assert all(r.successful for r in results), [r.reason for r in results]
     try:
         res = probe.ask(PROMPT, cloud=_cloud(object_points["mug"]))
-        assert res["ok"] is True and len(res["grasps"]) == 3
+        assert res["ok"] is True and len(res["grasps"]) == 3 and "top_up" not in res["timings"]
     finally:
-        probe.set_params(NODE, {"num_grasps": NUM, **TIMING, "marker_color_by": "rank"})
+        probe.set_params(NODE, {"num_grasps": NUM, **TIMING, "marker_color_by": "rank", "top_up": True})
 
 
 def test_serves_on_after_its_inference_process_is_killed(graph, probe, object_points, pid_alive):
