@@ -271,9 +271,7 @@ class Text2Grasp:
                                                                    side_timings))
         clock.restart()  # submitting is not a stage
         try:
-            vec = generate_grasps(self.generator, self.text_encoder, pts, words, made, seed=seed,
-                                  steps=sampling[0], eta=sampling[1], guidance=sampling[2], hand=self.hand)
-            g = {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(vec).items()}
+            g = self._propose(pts, words, made, seed, sampling)
             clock.lap("diffusion")
         finally:
             labels, part_names, field, part_prob = side.result()  # also re-raises its errors
@@ -283,10 +281,7 @@ class Text2Grasp:
         judged = self._judge(g, field, optim, sub, labels, part_names, part, part_prob, gravity, clock)
         if optimising and top_up and int((judged.scores["contact_part"] == part).sum()) < num:
             began = time.perf_counter()
-            more = generate_grasps(self.generator, self.text_encoder, pts, words, made,
-                                   seed=None if seed is None else (seed + 1) % 2**31, steps=sampling[0],
-                                   eta=sampling[1], guidance=sampling[2], hand=self.hand)
-            g = {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(more).items()}
+            g = self._propose(pts, words, made, None if seed is None else (seed + 1) % 2**31, sampling)
             judged = judged.join(self._judge(g, field, optim, sub, labels, part_names, part, part_prob, gravity,
                                              _Clock({})))
             timings["top_up"] = time.perf_counter() - began
@@ -305,6 +300,14 @@ class Text2Grasp:
             prompt=prompt, part=part, category=category, hand=self.hand.name, timings=timings,
             points=sub, point_labels=labels, point_part_names=part_names, gripper=gripper,
         )
+
+    def _propose(self, pts: np.ndarray, words: str, count: int, seed: int | None,
+                 sampling: tuple[int | None, float, float | None]) -> dict[str, torch.Tensor]:
+        """``count`` coarse grasps of the generator (TextGraspDiff or the VAE) for ``words`` on ``pts``,
+        unpacked into tensors on the device (input frame, m)."""
+        vec = generate_grasps(self.generator, self.text_encoder, pts, words, count, seed=seed, steps=sampling[0],
+                              eta=sampling[1], guidance=sampling[2], hand=self.hand)
+        return {k: torch.as_tensor(v, dtype=torch.float32, device=self.device) for k, v in unpack(vec).items()}
 
     def _judge(self, g: dict[str, torch.Tensor], field, optim: OptimConfig, sub, labels, part_names, part,
                part_prob, gravity, clock: "_Clock") -> "_Candidates":
