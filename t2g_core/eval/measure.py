@@ -6,6 +6,8 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from t2g_core import metrics
+from t2g_core.data.grasps.filters import TOUCH_M, palmar_share
+from t2g_core.data.grasps.scene import hand_kit
 from t2g_core.eval.objects import EvalObject
 from t2g_core.gripper import gripper_grasps
 from t2g_core.optim import build_object_field
@@ -17,6 +19,7 @@ class PerGrasp:
 
     pd_cm, siv_cm3, sd_cm (G,) float; pred_parts / target_parts (G,) int part
     indices (-1: no contact); in_contact (G,) bool; joints (G, 21, 3) m;
+    palmar_share (G,): the share of each hand's contact skin on the palmar side (NaN without contact);
     gripper_valid (G,) bool: a valid gripper grasp closing on the named part (by the dataset's
     labels); gripper_held (G,) bool: that gripper grasp held the object in the gripper simulation;
     object_ids (G,) str: the object of each grasp; part_keys (G,) str: "category/part" it was asked for.
@@ -29,6 +32,7 @@ class PerGrasp:
     pred_parts: np.ndarray
     target_parts: np.ndarray
     in_contact: np.ndarray
+    palmar_share: np.ndarray
     joints: np.ndarray
     gripper_valid: np.ndarray | None
     gripper_held: np.ndarray | None
@@ -52,14 +56,16 @@ SKIPPABLE = ("sd", "gripper")
 
 
 def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_parts: np.ndarray,
-            obj: EvalObject, cache: metrics.ObjectCache, skip: frozenset[str] = frozenset()) -> PerGrasp:
+            obj: EvalObject, cache: metrics.ObjectCache, palmar_mask: np.ndarray,
+            skip: frozenset[str] = frozenset()) -> PerGrasp:
     """Every metric of G grasps on ``obj``: vertices (G, V, 3) m and joints (G, 21, 3) m in the
     object's canonical frame, faces (F, 3) of the closed hand surface, target_parts (G,) the part
     index each prompt named. Part labels come from the contact labeller on the dataset's labelled
     surface points (the rule that labelled the training grasps). Gripper grasps come from the
     hands on those labelled points (``t2g_core.gripper``) and are held or not by
-    ``metrics.gripper_hold`` at the object's mass, gravity along -z. skip: metrics of ``SKIPPABLE``
-    left out (None)."""
+    ``metrics.gripper_hold`` at the object's mass, gravity along -z. palmar_mask (V,) bool: the
+    hand's palmar-side vertices (``palmar_mask``); skin touches within the ground-truth filter's
+    touch distance. skip: metrics of ``SKIPPABLE`` left out (None)."""
     targets = np.asarray(target_parts, dtype=np.int64)
     valid, held = (None, None) if "gripper" in skip else gripper_checks(vertices, joints, targets, obj, cache)
     return PerGrasp(
@@ -69,12 +75,19 @@ def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_
         pred_parts=metrics.contact_part_labels(vertices, faces, obj.mesh, obj.points, obj.labels),
         target_parts=targets,
         in_contact=metrics.grasp_in_contact(vertices, obj.mesh, cache=cache),
+        palmar_share=palmar_share(metrics.vertices_in_contact(vertices, obj.mesh, TOUCH_M, cache=cache), palmar_mask),
         joints=np.asarray(joints, dtype=np.float64),
         gripper_valid=valid,
         gripper_held=held,
         object_ids=np.full(len(targets), obj.obj_id, dtype=object),
         part_keys=np.array([f"{obj.category}/{obj.part_names[int(t)]}" for t in targets], dtype=object),
     )
+
+
+def palmar_mask(hand) -> np.ndarray:
+    """(V,) bool: the palmar-side vertices of ``hand`` (a ``t2g_core.hand.HandModel``), as the ground
+    truth's filter takes them (``HandKit.palmar``)."""
+    return hand_kit(hand).palmar
 
 
 def gripper_checks(vertices: np.ndarray, joints: np.ndarray, target_parts: np.ndarray, obj: EvalObject,
@@ -112,6 +125,7 @@ def row_of(per_grasp: PerGrasp | None, requested: int | None = None) -> dict[str
     return metrics.summarise(
         pd_cm=per_grasp.pd_cm, siv_cm3=per_grasp.siv_cm3, sd_cm=per_grasp.sd_cm, joints=per_grasp.joints,
         pred_parts=per_grasp.pred_parts, target_parts=per_grasp.target_parts, in_contact=per_grasp.in_contact,
+        palmar_share=per_grasp.palmar_share,
         gripper_valid=per_grasp.gripper_valid, gripper_held=per_grasp.gripper_held,
         object_ids=per_grasp.object_ids, part_keys=per_grasp.part_keys, requested=requested,
     )

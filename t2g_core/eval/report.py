@@ -71,6 +71,11 @@ def markdown(result_json: dict) -> str:
         parts = part_table(rows, key, digits)
         if parts:
             out += [f"## {title}", "", parts, ""]
+    palmar = {n: r["palmar_contact"] for n, r in rows.items() if r.get("palmar_contact") is not None}
+    if palmar:
+        out += ["## Contact on the palmar side", "",
+                "| row | grasps touching with >= 90 % palm and finger pads (%) |", "|---|---:|"]
+        out += [f"| {n} | {v:.1f} |" for n, v in palmar.items()] + [""]
     notes = dict(meta.get("notes", {}))
     for name, info in meta.get("rows", {}).items():
         if info.get("same_as"):

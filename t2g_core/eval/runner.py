@@ -27,7 +27,7 @@ from t2g_core.data.dataset import read_manifest
 from t2g_core.domain.schema import SLICES
 from t2g_core.errors import InputError
 from t2g_core.eval import requests
-from t2g_core.eval.measure import SKIPPABLE, PerGrasp, measure, null_row, row_of
+from t2g_core.eval.measure import SKIPPABLE, PerGrasp, measure, null_row, palmar_mask, row_of
 from t2g_core.eval.objects import EvalObject, load_objects, resolve_data_dir
 from t2g_core.eval.presets import EvalPreset, get_preset
 from t2g_core.eval.rows import ROW_SPECS, ROWS, RowSpec
@@ -233,7 +233,7 @@ def _gt_row(objects, cfg: EvalPreset, picture_ids, cache, bar, mano_path,
             skip: frozenset[str]) -> tuple[PerGrasp | None, dict, dict]:
     """The dataset's own grasps: up to ``grasps_per_object`` per object, cycling over its parts; the
     target part is the part each grasp was labelled with."""
-    per, shown, hands = [], {}, {}
+    per, shown, hands, palmar = [], {}, {}, {}
     for position, obj in enumerate(objects):
         sel = requests.gt_selection(obj, cfg.grasps_per_object)
         if len(sel):
@@ -244,7 +244,9 @@ def _gt_row(objects, cfg: EvalPreset, picture_ids, cache, bar, mano_path,
             with torch.no_grad():
                 out = hand(vec[:, SLICES["pose"]], vec[:, SLICES["betas"]], vec[:, SLICES["transl"]])
             verts, joints = out.vertices.double().numpy(), out.joints.double().numpy()
-            m = measure(verts, hand.faces_np, joints, obj.gt_part[sel], obj, cache, skip)
+            if obj.gt_hand not in palmar:
+                palmar[obj.gt_hand] = palmar_mask(hand)
+            m = measure(verts, hand.faces_np, joints, obj.gt_part[sel], obj, cache, palmar[obj.gt_hand], skip)
             per.append(m)
             if obj.obj_id in picture_ids:
                 i = _picture_index(m.target_parts, _picture_part(obj, position))
@@ -259,6 +261,7 @@ def _model_row(pipe, spec: RowSpec, settings: SettingsPreset, objects, cfg: Eval
     are listed, not fatal."""
     per, shown, failed, asked, wanted = [], {}, [], 0, 0
     stages: dict[str, float] = defaultdict(float)
+    palmar = palmar_mask(pipe.hand)
     for position, obj in enumerate(objects):
         view = requests.input_view(obj, spec.view, spec.split, seed, cfg.input_points)
         verts, joints, targets, faces = [], [], [], None
@@ -286,7 +289,7 @@ def _model_row(pipe, spec: RowSpec, settings: SettingsPreset, objects, cfg: Eval
             faces = res.faces
         if verts:
             verts_all, targets_all = np.concatenate(verts), np.concatenate(targets)
-            m = measure(verts_all, faces, np.concatenate(joints), targets_all, obj, cache, skip)
+            m = measure(verts_all, faces, np.concatenate(joints), targets_all, obj, cache, palmar, skip)
             per.append(m)
             if obj.obj_id in picture_ids:
                 i = _picture_index(targets_all, _picture_part(obj, position))

@@ -21,10 +21,14 @@ ROW_KEYS = (
     "part_acc_by_part",
     "answered",
     "contact_ratio",
+    "palmar_contact",
     "gripper_valid",
     "gripper_success",
     "n_grasps",
 )
+
+
+PALMAR_MIN = 0.9  # share of contact skin on the palmar side from which a grasp counts as palmar
 
 
 def _per_grasp(name: str, values) -> np.ndarray | None:
@@ -52,6 +56,7 @@ def summarise(
     pred_parts=None,
     target_parts=None,
     in_contact=None,
+    palmar_share=None,
     gripper_valid=None,
     gripper_held=None,
     object_ids=None,
@@ -65,7 +70,10 @@ def summarise(
     (for ``diversity``), pred_parts / target_parts (G,) part indices (give
     both), in_contact (G,) bool (``grasp_in_contact``). PD, SIV, SD are
     means over grasps, SD std is the population std; part_acc and
-    contact_ratio are percent. gripper_valid (G,) bool: the grasp gave a valid
+    contact_ratio are percent. palmar_share (G,): each grasp's share of contact skin on the
+    palmar side (0..1, NaN without contact; ``data.grasps.filters.palmar_share``);
+    ``palmar_contact`` is the percent of grasps at or above ``PALMAR_MIN`` (the ground truth's
+    filter: people touch with the palm and the finger pads). gripper_valid (G,) bool: the grasp gave a valid
     gripper grasp closing on the named part; gripper_held (G,) bool: that gripper
     grasp held the object in the gripper simulation; gripper_valid and
     gripper_success are their percent of all grasps (success: valid and held).
@@ -89,6 +97,7 @@ def summarise(
         "pred_parts": _per_grasp("pred_parts", pred_parts),
         "target_parts": _per_grasp("target_parts", target_parts),
         "in_contact": _per_grasp("in_contact", in_contact),
+        "palmar_share": _per_grasp("palmar_share", palmar_share),
         "gripper_valid": _per_grasp("gripper_valid", gripper_valid),
         "gripper_held": _per_grasp("gripper_held", gripper_held),
     }
@@ -128,6 +137,8 @@ def summarise(
         "part_acc_by_part": by_part,
         "answered": None if not requested else float(100.0 * n / requested),
         "contact_ratio": None if in_contact is None else float(100.0 * (arrays["in_contact"] != 0).mean()),
+        "palmar_contact": None if palmar_share is None
+        else float(100.0 * (np.nan_to_num(arrays["palmar_share"], nan=0.0) >= PALMAR_MIN).mean()),
         "gripper_valid": None if gripper_valid is None else float(100.0 * (arrays["gripper_valid"] != 0).mean()),
         "gripper_success": None if gripper_valid is None or gripper_held is None
         else float(100.0 * ((arrays["gripper_valid"] != 0) & (arrays["gripper_held"] != 0)).mean()),

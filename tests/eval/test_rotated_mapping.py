@@ -5,7 +5,7 @@ import torch
 
 from t2g_core.domain.schema import SLICES
 from t2g_core.eval import requests
-from t2g_core.eval.measure import PerGrasp, measure, row_of
+from t2g_core.eval.measure import PerGrasp, measure, palmar_mask, row_of
 from t2g_core.eval.objects import load_objects
 from t2g_core.hand import load_hand
 from t2g_core.metrics import ObjectCache
@@ -30,8 +30,10 @@ QUARTER_TURNS = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]])
 def _seen_and_back(view, verts, joints, hand, parts, obj, cache):
     """Metrics of grasps returned in the view's frame and mapped back, and of the same left unmapped."""
     seen_verts, seen_joints = verts @ view.rotation.T, joints @ view.rotation.T  # as a pipeline returns them
-    back = measure(view.to_canonical(seen_verts), hand.faces_np, view.to_canonical(seen_joints), parts, obj, cache)
-    unmapped = measure(seen_verts, hand.faces_np, seen_joints, parts, obj, cache)
+    palmar = palmar_mask(hand)
+    back = measure(view.to_canonical(seen_verts), hand.faces_np, view.to_canonical(seen_joints), parts, obj, cache,
+                   palmar)
+    unmapped = measure(seen_verts, hand.faces_np, seen_joints, parts, obj, cache, palmar)
     return back, unmapped
 
 
@@ -39,7 +41,7 @@ def test_known_rotation_of_gt_grasps_gives_the_same_metrics(gt):
     obj, hand, verts, joints, parts = gt
     view = requests.View(np.zeros((1, 3)), QUARTER_TURNS)
     with ObjectCache() as cache:
-        ref = measure(verts, hand.faces_np, joints, parts, obj, cache)
+        ref = measure(verts, hand.faces_np, joints, parts, obj, cache, palmar_mask(hand))
         back, unmapped = _seen_and_back(view, verts, joints, hand, parts, obj, cache)
     assert row_of(back) == row_of(ref)
     for name in ("pd_cm", "siv_cm3", "sd_cm", "joints", "pred_parts", "in_contact"):
@@ -57,7 +59,7 @@ def test_random_view_rotation_maps_back_within_rounding(gt):
     obj, hand, verts, joints, parts = gt
     view = requests.input_view(obj, "rotated", "test", seed=3)
     with ObjectCache() as cache:
-        ref = measure(verts, hand.faces_np, joints, parts, obj, cache)
+        ref = measure(verts, hand.faces_np, joints, parts, obj, cache, palmar_mask(hand))
         back, _ = _seen_and_back(view, verts, joints, hand, parts, obj, cache)
     for name in ("pd_cm", "siv_cm3", "joints"):
         assert np.allclose(getattr(back, name), getattr(ref, name), atol=1e-6), name
@@ -67,8 +69,8 @@ def test_random_view_rotation_maps_back_within_rounding(gt):
 def test_pooled_row_is_the_summary_of_all_grasps(gt):
     obj, hand, verts, joints, parts = gt
     with ObjectCache() as cache:
-        one = measure(verts[:1], hand.faces_np, joints[:1], parts[:1], obj, cache)
-        two = measure(verts[1:], hand.faces_np, joints[1:], parts[1:], obj, cache)
+        one = measure(verts[:1], hand.faces_np, joints[:1], parts[:1], obj, cache, palmar_mask(hand))
+        two = measure(verts[1:], hand.faces_np, joints[1:], parts[1:], obj, cache, palmar_mask(hand))
     pooled = PerGrasp.concat([one, two])
     row = row_of(pooled)
     assert row["n_grasps"] == 2

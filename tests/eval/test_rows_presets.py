@@ -12,7 +12,7 @@ CONTRACT_ROWS = {"Test_GT", "Ours_template", "Ours_personalised", "Base_VAE", "B
                  "Ours_personalised_raw"}
 CONTRACT_COLUMNS = ["pd_cm", "siv_cm3", "sd_cm_mean", "sd_cm_std", "sd_cm_by_part", "entropy", "cluster_size_cm",
                     "entropy_per_object", "cluster_size_per_object_cm", "part_acc", "part_acc_by_part", "answered",
-                    "contact_ratio", "gripper_valid", "gripper_success", "n_grasps"]
+                    "contact_ratio", "palmar_contact", "gripper_valid", "gripper_success", "n_grasps"]
 
 
 def test_rows_and_columns_match_the_contract():

@@ -71,3 +71,10 @@ def test_per_object_diversity_part_accuracy_per_part_and_answered_share():
 def test_per_object_labels_must_cover_every_grasp():
     with pytest.raises(InputError, match="length"):
         summarise(joints=np.zeros((3, 21, 3)), object_ids=np.array(["a", "b"]))
+
+
+def test_palmar_contact_counts_grasps_touching_mostly_with_the_palmar_side():
+    # shares of contact skin on the palmar side; NaN: no contact (not palmar)
+    row = summarise(palmar_share=[1.0, 0.95, 0.9, 0.89, 0.2, np.nan, 0.0, 1.0])
+    assert row["palmar_contact"] == pytest.approx(50.0)
+    assert summarise(pd_cm=[0.1])["palmar_contact"] is None
