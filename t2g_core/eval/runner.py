@@ -233,20 +233,19 @@ def _gt_row(objects, cfg: EvalPreset, picture_ids, cache, bar, mano_path,
             skip: frozenset[str]) -> tuple[PerGrasp | None, dict, dict]:
     """The dataset's own grasps: up to ``grasps_per_object`` per object, cycling over its parts; the
     target part is the part each grasp was labelled with."""
-    per, shown, hands, palmar = [], {}, {}, {}
+    per, shown, hands = [], {}, {}
     for position, obj in enumerate(objects):
         sel = requests.gt_selection(obj, cfg.grasps_per_object)
         if len(sel):
             if obj.gt_hand not in hands:
-                hands[obj.gt_hand] = load_hand(obj.gt_hand, mano_path=mano_path)
-            hand = hands[obj.gt_hand]
+                loaded = load_hand(obj.gt_hand, mano_path=mano_path)
+                hands[obj.gt_hand] = (loaded, palmar_mask(loaded))
+            hand, palmar = hands[obj.gt_hand]
             vec = torch.as_tensor(obj.gt_vec[sel], dtype=torch.float32)
             with torch.no_grad():
                 out = hand(vec[:, SLICES["pose"]], vec[:, SLICES["betas"]], vec[:, SLICES["transl"]])
             verts, joints = out.vertices.double().numpy(), out.joints.double().numpy()
-            if obj.gt_hand not in palmar:
-                palmar[obj.gt_hand] = palmar_mask(hand)
-            m = measure(verts, hand.faces_np, joints, obj.gt_part[sel], obj, cache, palmar[obj.gt_hand], skip)
+            m = measure(verts, hand.faces_np, joints, obj.gt_part[sel], obj, cache, palmar, skip)
             per.append(m)
             if obj.obj_id in picture_ids:
                 i = _picture_index(m.target_parts, _picture_part(obj, position))
