@@ -82,8 +82,9 @@ def register(sub) -> None:
     p.add_argument("--hold-check", action="store_true",
                    help="simulate each candidate holding the object against gravity (about 50 ms each) and rank "
                    "the ones that hold first; the result's scores get hold_cm")
-    p.add_argument("--gravity", type=float, nargs=3, default=(0.0, 0.0, -1.0), metavar=("X", "Y", "Z"),
-                   help="direction of gravity in the input's frame, for --hold-check (default 0 0 -1)")
+    p.add_argument("--gravity", type=float, nargs=3, default=None, metavar=("X", "Y", "Z"),
+                   help="direction of gravity in the input's frame, for --hold-check (default: the pipeline "
+                   "config's, 0 0 -1)")
     p.add_argument("--no-top-up", dest="top_up", action="store_false",
                    help="no second round of candidates when too few of the first touch the named part (faster "
                    "on small parts, fewer grasps on them)")
