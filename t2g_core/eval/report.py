@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from t2g_core.eval.rows import TABLES
+from t2g_core.metrics.diversity import ENTROPY_SEEDS
 from t2g_core.metrics.diversity import NUM_CLUSTERS as DIVERSITY_CLUSTERS
 from t2g_core.metrics.diversity import OBJECT_CLUSTERS
 
@@ -11,6 +12,8 @@ COLUMNS = (
     ("SIV (cm^3)", lambda r: _num(r["siv_cm3"], 2)),
     ("SD (cm)", lambda r: "-" if r["sd_cm_mean"] is None else f"{r['sd_cm_mean']:.2f} ± {r['sd_cm_std']:.2f}"),
     ("entropy", lambda r: _num(r["entropy"], 2)),
+    (f"entropy, {ENTROPY_SEEDS} seeds", lambda r: "-" if r.get("entropy_seed_mean") is None
+     else f"{r['entropy_seed_mean']:.3f} ± {r['entropy_seed_std']:.3f}"),
     ("cluster size (cm)", lambda r: _num(r["cluster_size_cm"], 2)),
     ("entropy / object", lambda r: _num(r.get("entropy_per_object"), 2)),
     ("cluster size / object (cm)", lambda r: _num(r.get("cluster_size_per_object_cm"), 2)),
@@ -92,6 +95,9 @@ def markdown(result_json: dict) -> str:
     if any(r.get("entropy_per_object") is not None for r in rows.values()):
         notes.setdefault("diversity per object", f"each object's grasps clustered alone into {OBJECT_CLUSTERS} "
                                                  f"groups (entropy at most ln {OBJECT_CLUSTERS} = 1.61), averaged")
+    if any(r.get("entropy_seed_mean") is not None for r in rows.values()):
+        notes.setdefault("entropy over seeds", f"the pooled entropy's mean ± std over k-means seeds 0-{ENTROPY_SEEDS - 1} "
+                                               f"for the same grasps (the entropy column is seed 0's)")
     if notes:
         out += ["Notes:", ""] + [f"- {k}: {v}" for k, v in notes.items()] + [""]
     return "\n".join(out)

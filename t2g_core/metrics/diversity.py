@@ -14,6 +14,9 @@ from t2g_core.hand.base import NUM_JOINTS
 NUM_CLUSTERS = 20
 OBJECT_CLUSTERS = 5  # per object: 20 grasps in 20 clusters would always give ln 20
 NUM_RESTARTS = 10
+# k-means seeds whose pooled entropies are averaged: one clustering of the same grasps moves the
+# entropy by a few hundredths, as much as the differences between rows that matter.
+ENTROPY_SEEDS = 10
 
 
 def _kmeans(features: np.ndarray, k: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -57,6 +60,17 @@ def diversity(joints: ArrayLike, *, num_clusters: int = NUM_CLUSTERS, seed: int 
     counts = np.bincount(labels, minlength=k)
     size = np.linalg.norm(features - centroids[labels], axis=1).mean()
     return float(histogram_entropy(counts)), float(size)
+
+
+def entropy_over_seeds(joints: ArrayLike, *, seeds: int = ENTROPY_SEEDS,
+                       num_clusters: int = NUM_CLUSTERS) -> tuple[float, float]:
+    """(mean, std) of ``diversity``'s entropy over the k-means seeds 0 .. ``seeds`` - 1 for the
+    same grasps (joints (G, 21, 3) m; std with ddof 0): the protocol's single figure is seed 0's,
+    and the std says how far one clustering alone moves it."""
+    if int(seeds) < 1:
+        raise InputError(f"seeds must be >= 1, got {seeds}")
+    values = [diversity(joints, num_clusters=num_clusters, seed=s)[0] for s in range(int(seeds))]
+    return float(np.mean(values)), float(np.std(values))
 
 
 def per_group_diversity(joints: ArrayLike, groups: ArrayLike, *, num_clusters: int = OBJECT_CLUSTERS,

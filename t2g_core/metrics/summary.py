@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from t2g_core.errors import InputError
-from t2g_core.metrics.diversity import diversity, per_group_diversity
+from t2g_core.metrics.diversity import diversity, entropy_over_seeds, per_group_diversity
 from t2g_core.metrics.part_labels import part_accuracy
 
 ROW_KEYS = (
@@ -14,6 +14,8 @@ ROW_KEYS = (
     "sd_cm_std",
     "sd_cm_by_part",
     "entropy",
+    "entropy_seed_mean",
+    "entropy_seed_std",
     "cluster_size_cm",
     "entropy_per_object",
     "cluster_size_per_object_cm",
@@ -67,9 +69,10 @@ def summarise(
 
     Inputs are per-grasp arrays pooled over the test set, all of length G:
     pd_cm (G,) cm, siv_cm3 (G,) cm^3, sd_cm (G,) cm, joints (G, 21, 3) m
-    (for ``diversity``), pred_parts / target_parts (G,) part indices (give
-    both), in_contact (G,) bool (``grasp_in_contact``). PD, SIV, SD are
-    means over grasps, SD std is the population std; part_acc and
+    (for ``diversity``; ``entropy_seed_mean`` / ``_std`` are the pooled entropy's mean and std
+    over ``metrics.diversity.ENTROPY_SEEDS`` k-means seeds, ``entropy_over_seeds``),
+    pred_parts / target_parts (G,) part indices (give both), in_contact (G,) bool
+    (``grasp_in_contact``). PD, SIV, SD are means over grasps, SD std is the population std; part_acc and
     contact_ratio are percent. palmar_share (G,): each grasp's share of contact skin on the
     palmar side (0..1, NaN without contact; ``data.grasps.filters.palmar_share``);
     ``palmar_contact`` is the percent of grasps at or above ``PALMAR_MIN`` (the ground truth's
@@ -110,6 +113,7 @@ def summarise(
 
     sd = arrays["sd_cm"]
     entropy, cluster_size = (None, None) if joints is None else diversity(joints)
+    seed_mean, seed_std = (None, None) if joints is None else entropy_over_seeds(joints)
     obj_entropy, obj_size = (None, None)
     if joints is not None and object_ids is not None:
         obj_entropy, obj_size = per_group_diversity(arrays["joints"], arrays["object_ids"])
@@ -130,6 +134,8 @@ def summarise(
         "sd_cm_std": None if sd is None else float(sd.std()),
         "sd_cm_by_part": sd_by_part,
         "entropy": entropy,
+        "entropy_seed_mean": seed_mean,
+        "entropy_seed_std": seed_std,
         "cluster_size_cm": cluster_size,
         "entropy_per_object": obj_entropy,
         "cluster_size_per_object_cm": obj_size,

@@ -10,9 +10,9 @@ from t2g_core.metrics import ROW_KEYS
 CONTRACT_ROWS = {"Test_GT", "Ours_template", "Ours_personalised", "Base_VAE", "Base_diffusion", "Add_fusion",
                  "Opt_global", "Opt_finger", "Opt_finger_part", "Ours_unseen", "Ours_rotated", "Ours_partial",
                  "Ours_personalised_raw"}
-CONTRACT_COLUMNS = ["pd_cm", "siv_cm3", "sd_cm_mean", "sd_cm_std", "sd_cm_by_part", "entropy", "cluster_size_cm",
-                    "entropy_per_object", "cluster_size_per_object_cm", "part_acc", "part_acc_by_part", "answered",
-                    "contact_ratio", "palmar_contact", "gripper_valid", "gripper_success", "n_grasps"]
+CONTRACT_COLUMNS = ["pd_cm", "siv_cm3", "sd_cm_mean", "sd_cm_std", "sd_cm_by_part", "entropy", "entropy_seed_mean",
+                    "entropy_seed_std", "cluster_size_cm", "entropy_per_object", "cluster_size_per_object_cm",
+                    "part_acc", "part_acc_by_part", "answered", "contact_ratio", "palmar_contact", "gripper_valid", "gripper_success", "n_grasps"]
 
 
 def test_rows_and_columns_match_the_contract():

@@ -3,6 +3,7 @@ import pytest
 
 from t2g_core import InputError
 from t2g_core.metrics import diversity
+from t2g_core.metrics.diversity import entropy_over_seeds
 
 
 def test_identical_grasps_have_zero_entropy_and_size():
@@ -32,6 +33,21 @@ def test_uneven_groups_and_few_samples():
     few = rng.normal(size=(5, 21, 3))
     assert diversity(few) == (pytest.approx(np.log(5)), 0.0)  # clusters = min(20, G)
     assert diversity(joints, seed=3) == diversity(joints, seed=3)
+
+
+def test_entropy_over_seeds_averages_the_clusterings_of_one_set():
+    rng = np.random.default_rng(4)
+    separated = (rng.normal(size=(20, 21, 3))[:, None] * 0.5 + rng.normal(size=(20, 3, 21, 3)) * 0.001)
+    mean, std = entropy_over_seeds(separated.reshape(-1, 21, 3))
+    assert mean == pytest.approx(np.log(20), abs=1e-9) and std == pytest.approx(0.0, abs=1e-9)
+    # A blob without cluster structure: each seed's k-means cuts it differently.
+    blob = rng.normal(size=(200, 21, 3)) * 0.05
+    mean, std = entropy_over_seeds(blob, seeds=5)
+    each = [diversity(blob, seed=s)[0] for s in range(5)]
+    assert mean == pytest.approx(np.mean(each)) and std == pytest.approx(np.std(each)) and std > 0
+    assert entropy_over_seeds(blob, seeds=1) == (pytest.approx(each[0]), 0.0)
+    with pytest.raises(InputError, match="seeds"):
+        entropy_over_seeds(blob, seeds=0)
 
 
 def test_bad_joints_are_refused():
