@@ -7,7 +7,6 @@ import numpy as np
 
 from t2g_core import metrics
 from t2g_core.data.grasps.filters import TOUCH_M, palmar_share
-from t2g_core.data.grasps.scene import hand_kit
 from t2g_core.eval.objects import EvalObject
 from t2g_core.gripper import gripper_grasps
 from t2g_core.optim import build_object_field
@@ -64,7 +63,7 @@ def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_
     surface points (the rule that labelled the training grasps). Gripper grasps come from the
     hands on those labelled points (``t2g_core.gripper``) and are held or not by
     ``metrics.gripper_hold`` at the object's mass, gravity along -z. palmar_mask (V,) bool: the
-    hand's palmar-side vertices (``palmar_mask``); skin touches within the ground-truth filter's
+    hand's palmar-side vertices (``pipeline.scoring.palmar_mask``); skin touches within the ground-truth filter's
     touch distance. skip: metrics of ``SKIPPABLE`` left out (None)."""
     targets = np.asarray(target_parts, dtype=np.int64)
     valid, held = (None, None) if "gripper" in skip else gripper_checks(vertices, joints, targets, obj, cache)
@@ -82,12 +81,6 @@ def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_
         object_ids=np.full(len(targets), obj.obj_id, dtype=object),
         part_keys=np.array([f"{obj.category}/{obj.part_names[int(t)]}" for t in targets], dtype=object),
     )
-
-
-def palmar_mask(hand) -> np.ndarray:
-    """(V,) bool: the palmar-side vertices of ``hand`` (a ``t2g_core.hand.HandModel``), as the ground
-    truth's filter takes them (``HandKit.palmar``)."""
-    return hand_kit(hand).palmar
 
 
 def gripper_checks(vertices: np.ndarray, joints: np.ndarray, target_parts: np.ndarray, obj: EvalObject,

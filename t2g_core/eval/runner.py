@@ -27,7 +27,7 @@ from t2g_core.data.dataset import read_manifest
 from t2g_core.domain.schema import SLICES
 from t2g_core.errors import InputError
 from t2g_core.eval import requests
-from t2g_core.eval.measure import SKIPPABLE, PerGrasp, measure, null_row, palmar_mask, row_of
+from t2g_core.eval.measure import SKIPPABLE, PerGrasp, measure, null_row, row_of
 from t2g_core.eval.objects import EvalObject, load_objects, resolve_data_dir
 from t2g_core.eval.presets import EvalPreset, get_preset
 from t2g_core.eval.rows import ROW_SPECS, ROWS, RowSpec
@@ -36,6 +36,7 @@ from t2g_core.models.checkpoint import trained_on
 from t2g_core.pipeline.checkpoints import checkpoint_dir, checkpoint_path
 from t2g_core.pipeline.presets import SettingsPreset
 from t2g_core.pipeline.presets import get_preset as get_settings
+from t2g_core.pipeline.scoring import palmar_mask
 
 # Splits whose objects the test-split rows may read: "val" to choose settings on, "test" to report.
 EVAL_SPLITS = ("test", "val")

@@ -50,7 +50,7 @@ from t2g_core.pipeline.checkpoints import checkpoint_path
 from t2g_core.pipeline.device import check_device
 from t2g_core.pipeline.hold_check import hold_displacement_cm
 from t2g_core.pipeline.presets import FAST, SettingsPreset, get_preset
-from t2g_core.pipeline.scoring import score_grasps
+from t2g_core.pipeline.scoring import palmar_mask, score_grasps
 from t2g_core.text.part_meaning import PartMeaning
 from t2g_core.text.prompt_parse import parse_prompt
 
@@ -143,6 +143,7 @@ class Text2Grasp:
         self.vocabulary: dict[str, tuple[str, ...]] = {
             k: tuple(v) for k, v in (self.meta.get("vocabulary") or {}).items()}
         self._skin = VertexSubset(hand, spread_vertex_ids(hand, config.opt_vertices)).to(device)
+        self._palmar = palmar_mask(hand)  # for the scores' palmar share
         self._bones = hand.layer.lbs_weights.argmax(1).cpu().numpy()  # the hold check's hand: a hull per bone
         self._meaning = PartMeaning(self._sentence_embeddings)
         self._lock = threading.Lock()
@@ -322,7 +323,7 @@ class Text2Grasp:
             hold_cm = hold_displacement_cm(out.vertices.cpu().numpy(), self._bones, sub, gravity)
             clock.lap("hold")
         scores = score_grasps(out.vertices, self.hand.tip_vertex_ids, fingers, sub, labels, part_names, part, field,
-                              part_probability=part_prob, hold_cm=hold_cm)
+                              part_probability=part_prob, hold_cm=hold_cm, palmar_mask=self._palmar)
         clock.lap("score")
         return _Candidates(res.pose, res.betas, res.transl, fingers, out.vertices, out.joints, scores)
 

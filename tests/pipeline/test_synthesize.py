@@ -229,7 +229,8 @@ def test_the_hold_check_scores_and_ranks_every_grasp(pipe, mug_cloud):
     s = res.scores
     assert s["hold_cm"].shape == (3,) and np.all(s["hold_cm"] >= 0.0)
     np.testing.assert_allclose(s["score"], rank_key(s["on_part_share"], s["penetration_cm"], s["tip_distance_cm"],
-                                                    s["hold_cm"]))
+                                                    s["hold_cm"], s["palmar_share"]))
+    assert np.all((s["palmar_share"] >= 0.0) & (s["palmar_share"] <= 1.0))
     assert "hold" in res.timings
     assert "hold_cm" not in pipe.synthesize(mug_cloud, "grasp the handle of the mug", 3, seed=2, **FAST).scores
     with pytest.raises(InputError, match="gravity"):
