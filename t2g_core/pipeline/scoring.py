@@ -120,7 +120,8 @@ def rank_key(on_part_share: np.ndarray, penetration_cm: np.ndarray, tip_distance
     penetration, minus 0.1 per cm of mean distance of the used fingertips to the surface; with
     ``hold_cm``, minus 0.2 per cm the object moved in the hold check; with ``palmar_share``,
     minus 0.5 times the share of touching skin off the palmar side (all of it without touching
-    skin). The weights were chosen on val: contact on the part still comes first."""
+    skin). The weights were chosen on val: a grasp wholly on the part but touching with the
+    back of the hand still beats one with under half its contact on the part."""
     key = on_part_share - 0.5 * penetration_cm - 0.1 * tip_distance_cm
     if hold_cm is not None:
         key = key - 0.2 * np.asarray(hold_cm, dtype=np.float64)

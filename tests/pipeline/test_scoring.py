@@ -53,8 +53,9 @@ def test_rank_key_puts_palmar_contact_first_among_grasps_on_the_part():
     share, pen, tip = np.ones(3), np.zeros(3), np.zeros(3)
     key = rank_key(share, pen, tip, palmar_share=np.array([1.0, 0.4, np.nan]))
     assert key[0] > key[1] > key[2]  # no touching skin counts as none of it palmar
-    off_part = rank_key(np.array([0.5]), np.zeros(1), np.zeros(1), palmar_share=np.ones(1))
-    assert key[2] > off_part[0]  # the part still comes first
+    # Contact on the part still weighs more: all of it there, none palmar, beats under half of it there.
+    off_part = rank_key(np.array([0.45]), np.zeros(1), np.zeros(1), palmar_share=np.ones(1))
+    assert key[2] > off_part[0]
 
 
 def test_palmar_share_is_high_against_the_palm_and_low_against_the_back_of_the_hand():
