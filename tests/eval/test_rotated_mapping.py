@@ -5,10 +5,11 @@ import torch
 
 from t2g_core.domain.schema import SLICES
 from t2g_core.eval import requests
-from t2g_core.eval.measure import PerGrasp, measure, palmar_mask, row_of
+from t2g_core.eval.measure import PerGrasp, measure, row_of
 from t2g_core.eval.objects import load_objects
 from t2g_core.hand import load_hand
 from t2g_core.metrics import ObjectCache
+from t2g_core.pipeline.scoring import palmar_mask
 
 
 @pytest.fixture(scope="module")
