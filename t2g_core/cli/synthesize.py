@@ -120,15 +120,19 @@ def run_synthesize(args) -> int:
 
 def summary(gs) -> str:
     """A few lines a person reads: what was asked, what came out, how long it took."""
+    from t2g_core.metrics.summary import PALMAR_MIN
     from t2g_core.pipeline.hold_check import HOLD_LIMIT_CM
 
     on_part = float(np.mean(np.asarray(gs.scores["contact_part"]) == gs.part)) * 100.0
+    palmar = "" if "palmar_share" not in gs.scores else \
+        (f"; {float(np.mean(np.nan_to_num(gs.scores['palmar_share'], nan=0.0) >= PALMAR_MIN)) * 100.0:.0f} % "
+         f"touch with the palm and finger pads")
     t = gs.timings
     stages = ", ".join(f"{k} {v:.2f}" for k, v in t.items() if k != "total")
     held = "" if "hold_cm" not in gs.scores else \
         f"; {int(np.sum(gs.scores['hold_cm'] <= HOLD_LIMIT_CM))} hold the object (moved <= {HOLD_LIMIT_CM:g} cm)"
     return (f"{len(gs)} grasps for {gs.prompt!r}: part {gs.part!r} of {gs.category or 'an unnamed object'}; "
-            f"{on_part:.0f} % touch it most; best penetration {gs.scores['penetration_cm'][0]:.2f} cm{held}\n"
+            f"{on_part:.0f} % touch it most{palmar}; best penetration {gs.scores['penetration_cm'][0]:.2f} cm{held}\n"
             f"time {t.get('total', 0.0):.2f} s ({stages})")
 
 

@@ -8,7 +8,7 @@ import pytest
 from t2g_core.cli import main
 
 
-def test_synthesize_from_points_writes_png_glb_json(tmp_path, mug_cloud):
+def test_synthesize_from_points_writes_png_glb_json(tmp_path, mug_cloud, capsys):
     pts = tmp_path / "cloud.npy"
     np.save(pts, mug_cloud)
     js = tmp_path / "r.json"
@@ -19,6 +19,10 @@ def test_synthesize_from_points_writes_png_glb_json(tmp_path, mug_cloud):
         assert (tmp_path / "o" / name).stat().st_size > 1000
     d = json.loads(js.read_text())
     assert d["part"] == "handle" and len(d["grasps"]) == 3
+    # The summary says how many touch with the palm and pads, as the scores in the JSON do.
+    palmar = [g["scores"]["palmar_share"] for g in d["grasps"]]
+    want = round(100 * np.mean([p is not None and p >= 0.9 for p in palmar]))
+    assert f"; {want} % touch with the palm and finger pads" in capsys.readouterr().out
 
 
 def test_synthesize_makes_gripper_grasps_for_the_gripper_asked_for(tmp_path, mug_cloud, capsys):
