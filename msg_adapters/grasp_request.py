@@ -55,6 +55,8 @@ class RequestOptions:
     that hold first.
     ``top_up``: a second round of candidates when too few of the first touch the named part
     (``Text2Grasp.synthesize``'s ``top_up``).
+    ``dorsal_weight``: the optimiser's term keeping the back of the hand off the object (0: off;
+    ``Text2Grasp.synthesize``'s ``dorsal_weight``).
     """
 
     num_grasps: int = 20
@@ -65,6 +67,7 @@ class RequestOptions:
     hold_check: bool = False
     gravity: tuple[float, float, float] = (0.0, 0.0, -1.0)
     top_up: bool = True
+    dorsal_weight: float = 0.0
     seed: int = -1
     max_points: int = 2_000_000
     max_cloud_age_s: float = 1.0
@@ -114,6 +117,8 @@ class RequestOptions:
             out["gravity"] = self.gravity
         if not self.top_up:
             out["top_up"] = False
+        if self.dorsal_weight > 0:
+            out["dorsal_weight"] = self.dorsal_weight
         return out
 
 

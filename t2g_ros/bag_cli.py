@@ -128,6 +128,8 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
                    help="direction of gravity in the clouds' frame, for --hold-check (default 0 0 -1)")
     p.add_argument("--no-top-up", dest="top_up", action="store_false", default=None,
                    help="no second round of candidates when too few of the first touch the named part (top_up)")
+    p.add_argument("--dorsal-weight", type=float, metavar="W",
+                   help="the optimiser keeps the back of the hand off the object with this weight (dorsal_weight)")
     p.add_argument("--max-points", type=int, help="clouds with more points are refused")
     p.add_argument("--checkpoints", help="model folder (default: the shipped models)")
     p.add_argument("--json", metavar="PATH", help="write a summary JSON object ('-' = stdout)")
@@ -143,7 +145,7 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
             diffusion_steps=args.diffusion_steps, opt_iterations=args.opt_iterations,
             candidates_per_grasp=args.candidates_per_grasp, hold_check=args.hold_check,
             gravity=None if args.gravity is None else tuple(args.gravity), top_up=args.top_up,
-            max_points=args.max_points,
+            dorsal_weight=args.dorsal_weight, max_points=args.max_points,
         )
         print(f"t2g bag run: {summary.requests} prompts ({summary.ok} ok, {summary.failed} failed)", file=sys.stderr)
         return _report(summary, args.json)

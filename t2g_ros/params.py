@@ -26,6 +26,7 @@ from msg_adapters.grasp_markers import COLOR_BY
 from msg_adapters.grasp_request import RequestOptions
 from t2g_core.errors import InputError
 from t2g_core.metrics.simulation import gravity_vector
+from t2g_core.pipeline.text2grasp import MAX_DORSAL_WEIGHT
 from t2g_ros.qos import CLOUD
 
 Value = Union[bool, int, float, str, tuple[float, ...]]
@@ -220,6 +221,9 @@ GRASP_PARAMS: tuple[ParamSpec, ...] = (
               "a camera optical frame held level: [0.0, 1.0, 0.0])", check=_gravity),
     ParamSpec("top_up", _R.top_up, "a second round of candidates when too few of the first touch the named part "
               "(small parts: twice the time, more grasps on them)"),
+    ParamSpec("dorsal_weight", _R.dorsal_weight, "weight of the optimiser's term keeping the back of the hand "
+              "off the object (0: off; 30: more grasps touch with the palm and finger pads and penetrate less, "
+              "a few more let the object slip)", bounds=(0.0, MAX_DORSAL_WEIGHT)),
     ParamSpec("seed", _R.seed, "random seed of each request (-1: a new random one each time)",
               bounds=(-1, 2**31 - 1)),
     ParamSpec("cloud_qos", "sensor_data", "QoS of the object_cloud subscription (best effort or reliable)",

@@ -43,6 +43,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--no-top-up", dest="top_up", action="store_false", default=None,
                    help="the model rows make no second round of candidates when too few of the first touch the "
                    "named part (the pipeline before it)")
+    p.add_argument("--dorsal-weight", type=float, default=None, metavar="W",
+                   help="the model rows' optimiser keeps the back of the hand off the object with this weight "
+                   "(default: the settings preset's, 0)")
     p.add_argument("--settings", default="fast",
                    help="pipeline settings presets of the model rows, comma-separated (fast, paper; default fast); "
                    "with several, each model row is computed per preset and named ROW@preset")
@@ -81,7 +84,8 @@ def run(args: argparse.Namespace) -> int:
         max_objects=args.objects, max_unseen_objects=args.unseen_objects, categories=args.categories,
         grasps_per_object=args.grasps,
         opt_iterations=args.opt_iterations, diffusion_steps=args.diffusion_steps, guidance=args.guidance,
-        candidates_per_grasp=args.candidates_per_grasp, hold_check=args.hold_check, top_up=args.top_up)
+        candidates_per_grasp=args.candidates_per_grasp, hold_check=args.hold_check, top_up=args.top_up,
+        dorsal_weight=args.dorsal_weight)
     data = preset_data_dir(preset, args.data, progress=not args.no_progress)
     result = run_eval(data, preset=preset, rows=parse_rows(args.rows), checkpoints=args.checkpoints,
                       seed=args.seed, hand=args.hand, mano_path=args.mano_path, progress=not args.no_progress,

@@ -7,6 +7,7 @@ from t2g_core.domain.name_lists import check_categories
 from t2g_core.errors import InputError, choose
 from t2g_core.eval.rows import ROWS
 from t2g_core.models.diffusion.sampler import check_guidance
+from t2g_core.pipeline.text2grasp import MAX_DORSAL_WEIGHT
 
 
 @dataclass(frozen=True)
@@ -22,6 +23,8 @@ class EvalPreset:
     candidates_per_grasp: None keeps the settings preset's. hold_check: the pipeline's hold check
     on (``PipelineConfig.hold_check``; gravity along the canonical frame's -z, as the SD test's).
     top_up: the pipeline's second round of candidates (None keeps ``PipelineConfig.top_up``).
+    dorsal_weight: the optimiser's term keeping the back of the hand off the object (None keeps the
+    settings preset's, 0; ``Text2Grasp.synthesize``'s ``dorsal_weight``).
     input_points: points sampled from each mesh
     as the input cloud. picture_objects: objects shown in the picture.
     data_dir: the dataset folder read when neither ``--data`` nor
@@ -42,6 +45,7 @@ class EvalPreset:
     candidates_per_grasp: int | None = None
     hold_check: bool = False
     top_up: bool | None = None
+    dorsal_weight: float | None = None
     input_points: int = 2048
     picture_objects: int = 4
     data_dir: str = "data_cache/default"
@@ -55,6 +59,8 @@ class EvalPreset:
                 raise InputError(f"{name} must be positive (or unset), got {value}")
         if self.guidance is not None:
             check_guidance(self.guidance)
+        if self.dorsal_weight is not None and not 0.0 <= self.dorsal_weight <= MAX_DORSAL_WEIGHT:
+            raise InputError(f"dorsal_weight must lie in [0, {MAX_DORSAL_WEIGHT:g}], got {self.dorsal_weight}")
         if self.categories is not None:
             object.__setattr__(self, "categories", check_categories(self.categories))
         if self.grasps_per_object < 1 or self.input_points < 100 or self.picture_objects < 0:

@@ -277,7 +277,7 @@ def _model_row(pipe, spec: RowSpec, settings: SettingsPreset, objects, cfg: Eval
                                       guidance=cfg.guidance, candidates_per_grasp=cfg.candidates_per_grasp,
                                       canonical_prompt=spec.canonical_prompts, preset=settings,
                                       hold_check=cfg.hold_check, gravity=view.rotation @ DOWN,
-                                      top_up=cfg.top_up)
+                                      top_up=cfg.top_up, dorsal_weight=cfg.dorsal_weight)
             except InputError as exc:  # e.g. the segmenter finds no such part on this cloud
                 failed.append({"object": obj.obj_id, "prompt": prompt, "grasps": int(count), "error": str(exc)})
                 continue

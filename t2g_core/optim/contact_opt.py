@@ -15,6 +15,10 @@ Energy per grasp (all distances in metres):
   the vertices: on a short part between two others (a bottle's neck under
   its cap) the fingertips alone can reach the part while the rest of the
   finger holds its neighbour, and the grasp's contacts then name the neighbour;
+- dorsal (not in the paper; 0 by default): how far the skin off the palmar
+  side (the back of the hand, the nails, the knuckles' backs; the vertices the
+  caller marks) comes within ``dorsal_margin`` of the object, summed over
+  those vertices: people touch with the palm and the finger pads;
 - joint limits and self-collision from the hand model;
 - closure (not in the paper; 0 by default): force closure of the fingers in use.
 Adamax over pose, shape and translation with their own learning rates (the
@@ -59,6 +63,10 @@ class OptimConfig:
     # comes within ``others_margin`` m of the points not on the named part (``finger_part`` only).
     w_others: float = 0.0
     others_margin: float = 0.005  # the scores' contact distance (pipeline.scoring.CONTACT_M)
+    # Skin off the palmar side kept off the object (0: the paper's energy, without it): per marked
+    # vertex, how far (m) it comes within ``dorsal_margin`` m of the object field's surface.
+    w_dorsal: float = 0.0
+    dorsal_margin: float = 0.004  # twice the ground-truth filter's 2 mm touch distance
     # A grasp stops when its energy fell by less than ``tolerance`` of itself over the last
     # ``window`` iterations (0: every grasp runs all ``iterations``, the paper's budget).
     tolerance: float = 0.0
@@ -76,13 +84,16 @@ class OptimConfig:
         if self.w_others < 0 or self.others_margin <= 0:
             raise ValueError(f"w_others must be >= 0 and others_margin > 0, got {self.w_others}, "
                              f"{self.others_margin}")
+        if not (self.w_dorsal >= 0 and self.dorsal_margin > 0):  # also refuses NaN
+            raise ValueError(f"w_dorsal must be >= 0 and dorsal_margin > 0, got {self.w_dorsal}, "
+                             f"{self.dorsal_margin}")
 
     @property
     def weights(self) -> dict[str, float]:
         """The weight of each energy term in the total (``energy``'s keys but max_depth)."""
         return {"contact": self.w_contact, "penetration": self.w_penetration, "limit": self.w_limit,
                 "self_collision": self.w_self, "prior": self.w_prior, "closure": self.w_closure,
-                "others": self.w_others}
+                "others": self.w_others, "dorsal": self.w_dorsal}
 
 
 @dataclass
@@ -108,19 +119,21 @@ def tip_index(hand) -> torch.Tensor:
 
 
 def energy(hand, pose, betas, transl, fingers, obj: ObjectField, cfg: OptimConfig, pose0,
-           tips: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
+           tips: torch.Tensor | None = None, dorsal: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
     """Energy terms (G,) of grasps; ``fingers`` (G, 5) in {0, 1} marks the fingers to put in contact.
 
     Terms: contact (m), penetration (m^2), limit (rad^2), self_collision (m^2), prior (rad^2),
-    closure, others (m) and max_depth (m, detached). ``tips``: ``tip_index(hand)``, when the caller
-    keeps it across calls.
+    closure, others (m), dorsal (m) and max_depth (m, detached). ``tips``: ``tip_index(hand)``, when
+    the caller keeps it across calls; ``dorsal`` (V,) bool: the hand's vertices off the palmar side
+    (the dorsal term is zero without them or without ``cfg.w_dorsal``).
     """
     outp = hand(pose, betas, transl)
     tips = tip_index(hand) if tips is None else tips
     use = torch.ones_like(fingers) if cfg.mode == "global" else fingers
     weight = use / use.sum(1, keepdim=True).clamp(min=1.0)  # mean over the fingers in use
-    contact, penetration, others, max_depth = _SurfaceTerms.apply(outp.vertices.movedim(-1, 0), obj, tips, weight,
-                                                                  cfg)
+    dorsal = dorsal if cfg.w_dorsal > 0 else None
+    contact, penetration, others, back, max_depth = _SurfaceTerms.apply(outp.vertices.movedim(-1, 0), obj, tips,
+                                                                        weight, cfg, dorsal)
     return {
         "contact": contact,
         "penetration": penetration,
@@ -130,6 +143,7 @@ def energy(hand, pose, betas, transl, fingers, obj: ObjectField, cfg: OptimConfi
         "closure": (closure(outp.vertices, tips, use, obj) if cfg.w_closure > 0
                     else torch.zeros_like(contact)),
         "others": others,
+        "dorsal": back,
         "max_depth": max_depth,
     }
 
@@ -154,19 +168,22 @@ def closure(vertices: torch.Tensor, tips: torch.Tensor, use: torch.Tensor, obj: 
 
 
 class _SurfaceTerms(torch.autograd.Function):
-    """Contact, penetration and others terms from the field's lookups, with a written-out backward pass.
+    """Contact, penetration, others and dorsal terms from the field's lookups, with a written-out
+    backward pass.
 
     xyz (3, G, V) hand vertices (coordinate first), tips (5, K) vertex ids, weight (G, 5) of each
-    finger's tip distance -> contact (G,) m (weighted closest-tip distances), penetration (G,) m^2
-    (squared depths summed over the vertices), others (G,) m (summed closeness within the margin to
-    the other parts; zeros unless ``cfg.w_others``), max_depth (G,) m (not differentiated). The SDF
+    finger's tip distance, dorsal (V,) bool or None -> contact (G,) m (weighted closest-tip
+    distances), penetration (G,) m^2 (squared depths summed over the vertices), others (G,) m
+    (summed closeness within the margin to the other parts; zeros unless ``cfg.w_others``), dorsal
+    (G,) m (the ``dorsal`` vertices' summed closeness within ``cfg.dorsal_margin`` of the surface;
+    zeros without them), max_depth (G,) m (not differentiated). The SDF
     is looked up at every vertex, the distance to the named part only at the tip sets (the one term
     that reads it), the distance to the other parts at every vertex when the others term is on.
     Gradients equal autograd's through ``ObjectField.query`` (tests/perf_checks).
     """
 
     @staticmethod
-    def forward(ctx, xyz, obj: ObjectField, tips, weight, cfg: OptimConfig):
+    def forward(ctx, xyz, obj: ObjectField, tips, weight, cfg: OptimConfig, dorsal):
         need = ctx.needs_input_grad[0]
         g, k = xyz.shape[1], tips.shape[1]
         flat = tips.reshape(-1)
@@ -192,19 +209,26 @@ class _SurfaceTerms(torch.autograd.Function):
         tip_dist, pick = d.min(dim=-1)                                   # (G, 5), closest tip vertex
         depth = (-sdf[0]).clamp_min(0.0)                                 # (G, V)
         sign = at_sdf.gather(-1, pick.unsqueeze(-1)).squeeze(-1).sign()
-        ctx.save_for_backward(sdf_grad, part_grad, rest_grad, depth, tips, pick, sign, weight)
+        near_back, back_sum = None, sdf.new_zeros(g)
+        if dorsal is not None:
+            back = (cfg.dorsal_margin - sdf[0]).clamp_min(0.0) * dorsal     # (G, V) m, zero off the back
+            near_back = (back > 0).to(sdf.dtype)
+            back_sum = back.sum(1)
+        ctx.save_for_backward(sdf_grad, part_grad, rest_grad, depth, tips, pick, sign, weight, near_back)
         ctx.pulls = (cfg.lambda_part, cfg.lambda_rest if part else 1.0)  # weights of d_part and |sdf| in d
-        return (tip_dist * weight).sum(1), depth.square().sum(1), others_sum, depth.amax(1)
+        return (tip_dist * weight).sum(1), depth.square().sum(1), others_sum, back_sum, depth.amax(1)
 
     @staticmethod
     @torch.autograd.function.once_differentiable
-    def backward(ctx, g_contact, g_penetration, g_others, _g_depth):
-        sdf_grad, part_grad, rest_grad, depth, tips, pick, sign, weight = ctx.saved_tensors
+    def backward(ctx, g_contact, g_penetration, g_others, g_dorsal, _g_depth):
+        sdf_grad, part_grad, rest_grad, depth, tips, pick, sign, weight, near_back = ctx.saved_tensors
         g_tip = weight * g_contact.unsqueeze(1)                           # (G, 5)
         vertex = tips.expand(depth.shape[0], -1, -1).gather(-1, pick.unsqueeze(-1)).squeeze(-1)  # (G, 5)
         part_pull, sdf_pull = ctx.pulls
         g_sdf = depth * (-2.0 * g_penetration.unsqueeze(1))              # (G, V)
         g_sdf.scatter_add_(1, vertex, sdf_pull * sign * g_tip)
+        if near_back is not None:                                        # closeness = margin - sdf
+            g_sdf -= g_dorsal.unsqueeze(1) * near_back
         out = g_sdf.unsqueeze(0) * sdf_grad[0]                           # (3, G, V)
         if rest_grad is not None:                                        # closeness = margin - d_rest
             out -= g_others.view(1, -1, 1) * rest_grad
@@ -213,7 +237,7 @@ class _SurfaceTerms(torch.autograd.Function):
             row = (torch.arange(5, device=pick.device) * tips.shape[1] + pick).unsqueeze(0).expand(3, -1, -1)
             at = part_grad[0].gather(2, row)                             # (3, G, 5)
             out.scatter_add_(2, vertex.unsqueeze(0).expand(3, -1, -1), part_pull * g_tip.unsqueeze(0) * at)
-        return out, None, None, None, None
+        return out, None, None, None, None, None
 
 
 def total_energy(terms: dict[str, torch.Tensor], cfg: OptimConfig) -> torch.Tensor:
@@ -268,10 +292,12 @@ def optimise_grasps(
     fingers: torch.Tensor,
     obj: ObjectField,
     cfg: OptimConfig = OptimConfig(),
+    dorsal: torch.Tensor | None = None,
 ) -> OptimResult:
     """Refine G coarse grasps (pose (G,48), betas (G,10), transl (G,3) m) on an object field.
 
-    ``fingers`` (G, 5) is the finger-use vector of the generator (thumb..little).
+    ``fingers`` (G, 5) is the finger-use vector of the generator (thumb..little); ``dorsal`` (V,)
+    bool marks the hand's vertices off the palmar side, for the dorsal term (``cfg.w_dorsal``).
     Returns new tensors; the inputs are not modified. ``mode="none"`` returns them unchanged.
     With ``cfg.tolerance`` > 0 a grasp stops when its total energy fell by less than that share
     over the last ``cfg.window`` iterations (checked every ``window`` iterations), keeping the
@@ -283,14 +309,14 @@ def optimise_grasps(
     x = torch.cat([pose.detach(), betas.detach(), transl.detach()], 1).clone()   # (G, 61)
     ran = torch.zeros(len(x), dtype=torch.long, device=x.device)
     if cfg.mode != "none" and cfg.iterations > 0:
-        _descend(hand, x, fingers, pose0, obj, cfg, tips, ran)
+        _descend(hand, x, fingers, pose0, obj, cfg, tips, ran, dorsal)
     p, b, t = x[:, POSE], x[:, BETAS], x[:, TRANSL]
     with torch.no_grad():
-        terms = energy(hand, p, b, t, fingers, obj, cfg, pose0, tips)
+        terms = energy(hand, p, b, t, fingers, obj, cfg, pose0, tips, dorsal)
     return OptimResult(p, b, t, {k: v.detach() for k, v in terms.items()}, ran)
 
 
-def _descend(hand, x, fingers, pose0, obj: ObjectField, cfg: OptimConfig, tips, ran) -> None:
+def _descend(hand, x, fingers, pose0, obj: ObjectField, cfg: OptimConfig, tips, ran, dorsal) -> None:
     """Adamax on x (G, 61) in place, per grasp until converged or ``cfg.iterations``; ``ran`` (G,)
     receives each grasp's iteration count."""
     batch = _Batch(x.clone(), fingers, pose0, torch.arange(len(x), device=x.device))
@@ -298,7 +324,7 @@ def _descend(hand, x, fingers, pose0, obj: ObjectField, cfg: OptimConfig, tips, 
                         ((48, cfg.lr_pose), (10, cfg.lr_betas), (3, cfg.lr_transl))])
     reference = None  # each active grasp's energy ``window`` iterations ago
     for it in range(cfg.iterations):
-        terms = energy(hand, batch.p, batch.b, batch.t, batch.fingers, obj, cfg, batch.pose0, tips)
+        terms = energy(hand, batch.p, batch.b, batch.t, batch.fingers, obj, cfg, batch.pose0, tips, dorsal)
         total = total_energy(terms, cfg)
         moving = None
         if cfg.tolerance > 0 and it % cfg.window == 0:

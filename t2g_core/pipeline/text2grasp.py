@@ -56,6 +56,7 @@ from t2g_core.text.prompt_parse import parse_prompt
 
 
 MAX_POINT_RADIUS_M = 0.02
+MAX_DORSAL_WEIGHT = 1000.0  # the term's weight past which fingers are pushed off the object (NOTES.md)
 
 
 def preset_optim(preset: SettingsPreset, base: OptimConfig = OptimConfig()) -> OptimConfig:
@@ -144,6 +145,8 @@ class Text2Grasp:
             k: tuple(v) for k, v in (self.meta.get("vocabulary") or {}).items()}
         self._skin = VertexSubset(hand, spread_vertex_ids(hand, config.opt_vertices)).to(device)
         self._palmar = palmar_mask(hand)  # for the scores' palmar share
+        # the optimised skin's vertices off the palmar side, for the optimiser's dorsal term
+        self._dorsal = torch.as_tensor(~self._palmar[self._skin.ids.cpu().numpy()], device=device)
         self._bones = hand.layer.lbs_weights.argmax(1).cpu().numpy()  # the hold check's hand: a hull per bone
         self._meaning = PartMeaning(self._sentence_embeddings)
         self._lock = threading.Lock()
@@ -185,7 +188,7 @@ class Text2Grasp:
                    preset: str | None = None, eta: float | None = None,
                    guidance: float | None = None, gripper: GripperConfig | None = None,
                    hold_check: bool | None = None, gravity: ArrayLike | None = None,
-                   top_up: bool | None = None) -> GraspSet:
+                   top_up: bool | None = None, dorsal_weight: float | None = None) -> GraspSet:
         """Grasps for ``prompt`` on ``points`` (N, 3) m, any frame; ranked best first (see scoring.rank_key).
 
         ``category`` is a hint when the prompt does not name the object. ``preset`` ("fast",
@@ -196,7 +199,10 @@ class Text2Grasp:
         config's, which may be none). ``hold_check`` simulates each candidate held against gravity
         (along ``gravity``, in the frame of ``points``) and ranks those that hold first. ``top_up``
         (None: the config's) makes a second round of candidates when fewer of the first touch the
-        named part most than ``num_grasps`` (``PipelineConfig.top_up``).
+        named part most than ``num_grasps`` (``PipelineConfig.top_up``). ``dorsal_weight`` (None:
+        the config's ``optim.w_dorsal``, 0 in the presets) weighs the optimiser's term keeping the
+        back of the hand and the knuckles off the object: more grasps touch with the palm and the
+        finger pads and penetrate less, and a few more let the object slip (docs/INTERFACES.md).
         Raises ``InputError`` for bad input (message says what to change).
         """
         if not isinstance(num_grasps, (int, np.integer)) or not 1 <= int(num_grasps) <= 1024:
@@ -213,6 +219,11 @@ class Text2Grasp:
                 raise InputError(f"opt_iterations must be an integer from 0 to 10000, got {opt_iterations!r}")
             optim = replace(optim, mode=opt_mode or optim.mode,
                             iterations=optim.iterations if opt_iterations is None else int(opt_iterations))
+        if dorsal_weight is not None:
+            if isinstance(dorsal_weight, bool) or not isinstance(dorsal_weight, (int, float, np.integer, np.floating)) \
+                    or not 0.0 <= float(dorsal_weight) <= MAX_DORSAL_WEIGHT:
+                raise InputError(f"dorsal_weight must be a number from 0 to {MAX_DORSAL_WEIGHT:g}, got {dorsal_weight!r}")
+            optim = replace(optim, w_dorsal=float(dorsal_weight))
         sampling = (config.diffusion_steps if diffusion_steps is None else diffusion_steps,
                     config.eta if eta is None else eta, config.guidance if guidance is None else guidance)
         if self.generator.kind == "diffusion":
@@ -313,7 +324,8 @@ class Text2Grasp:
     def _judge(self, g: dict[str, torch.Tensor], field, optim: OptimConfig, sub, labels, part_names, part,
                part_prob, gravity, clock: "_Clock") -> "_Candidates":
         """Optimise, skin, hold-check (with ``gravity``) and score the candidates ``g``."""
-        res = optimise_grasps(self._skin, g["pose"], g["betas"], g["transl"], g["fingers"], field, optim)
+        res = optimise_grasps(self._skin, g["pose"], g["betas"], g["transl"], g["fingers"], field, optim,
+                              dorsal=self._dorsal)
         clock.lap("optimise")
         with torch.no_grad():
             out = self.hand(res.pose, res.betas, res.transl)

@@ -61,3 +61,17 @@ def test_no_top_up_runs_the_model_rows_without_a_second_round(eval_data, checkpo
     stages = {k: v["stage_s"] for k, v in ((n, r["meta"]["rows"]["Ours_template"]) for n, r in runs.items())}
     # 12 rough grasps (3 iterations, one candidate each): some request finds too few on its part
     assert "top_up" in stages["default"] and "top_up" not in stages["off"]
+
+
+def test_dorsal_weight_reaches_the_model_rows_and_bad_ones_are_refused(eval_data, checkpoints, capsys):
+    args = ["eval", "--data", str(eval_data), "--checkpoints", str(checkpoints), "--rows", "Ours_template",
+            "--objects", "1", "--grasps", "4", "--opt-iterations", "5", "--diffusion-steps", "5",
+            "--candidates-per-grasp", "1", "--skip", "sd,gripper", "--no-progress", "--json", "-"]
+    runs = {}
+    for name, extra in (("default", []), ("on", ["--dorsal-weight", "300"])):
+        assert main(args + extra) == 0
+        runs[name] = json.loads(capsys.readouterr().out)
+    assert runs["default"]["meta"]["preset_config"]["dorsal_weight"] is None  # the preset's: off
+    assert runs["on"]["meta"]["preset_config"]["dorsal_weight"] == 300.0
+    assert runs["on"]["rows"]["Ours_template"]["pd_cm"] != runs["default"]["rows"]["Ours_template"]["pd_cm"]
+    assert main(args + ["--dorsal-weight", "-1"]) == 2 and "dorsal_weight" in capsys.readouterr().err

@@ -19,6 +19,7 @@ def test_set_values_override_the_preset():
                                       "gripper": GripperConfig()}
     assert RequestOptions(preset="paper").pipeline_settings == {"preset": "paper", "gripper": GripperConfig()}
     assert RequestOptions(top_up=False).pipeline_settings["top_up"] is False
+    assert RequestOptions(dorsal_weight=30.0).pipeline_settings["dorsal_weight"] == 30.0
 
 
 def test_the_gripper_settings_make_the_gripper():

@@ -112,3 +112,50 @@ def test_bad_others_settings_are_refused():
         OptimConfig(w_others=-1.0)
     with pytest.raises(ValueError, match="others_margin"):
         OptimConfig(others_margin=0.0)
+
+
+def test_dorsal_term_gradient_is_autograds_through_the_field(setup):
+    from t2g_core.optim.contact_opt import _SurfaceTerms, tip_index
+
+    skin, field, pose, transl = setup
+    cfg = OptimConfig(w_dorsal=1.0, dorsal_margin=0.01)
+    rng = np.random.default_rng(3)
+    v = len(skin.ids)  # vertices scattered round the bar's surface, some inside, some near, some far
+    xyz = torch.tensor(rng.uniform(-0.03, 0.03, (3, 2, v)) * np.array([1.0, 1.0, 3.0])[:, None, None],
+                       dtype=torch.float32, requires_grad=True)
+    dorsal = torch.as_tensor(rng.random(v) < 0.4)
+    weight = torch.full((2, 5), 0.2)
+    back = _SurfaceTerms.apply(xyz, field, tip_index(skin), weight, cfg, dorsal)[3]
+    (grad,) = torch.autograd.grad(back.sum(), xyz)
+    ref_xyz = xyz.detach().clone().requires_grad_(True)
+    sdf = field.query(ref_xyz.movedim(0, -1), channels=(SDF,))[..., 0]
+    ref = ((cfg.dorsal_margin - sdf).clamp_min(0.0) * dorsal).sum(1)
+    (ref_grad,) = torch.autograd.grad(ref.sum(), ref_xyz)
+    assert 0 < (ref > 0).sum() and torch.allclose(back, ref, atol=1e-6)
+    assert torch.allclose(grad, ref_grad, atol=1e-5) and grad.abs().sum() > 0
+
+
+def test_dorsal_term_lifts_the_back_of_the_hand_off_the_object(setup):
+    from t2g_core.pipeline.scoring import palmar_mask
+
+    skin, field, pose, transl = setup
+    dorsal = torch.as_tensor(~palmar_mask(skin.hand)[skin.ids.numpy()])
+    fingers = torch.ones(4, 5)
+    # the back of the hand against the bar: the flat hand turned half round about its length
+    turned = pose.clone()
+    turned[:, 1] += np.pi
+    cfg = dict(mode="finger", iterations=150, lr_transl=1e-3)
+
+    def closeness(res):  # (G,) m: the dorsal term, from the field directly
+        vals = field.query(skin(res.pose, res.betas, res.transl).vertices)
+        return ((0.004 - vals[..., SDF]).clamp(min=0.0) * dorsal).sum(1)
+
+    plain = optimise_grasps(skin, turned, torch.zeros(4, 10), transl, fingers, field, OptimConfig(**cfg),
+                            dorsal=dorsal)
+    lifted = optimise_grasps(skin, turned, torch.zeros(4, 10), transl, fingers, field,
+                             OptimConfig(w_dorsal=30.0, **cfg), dorsal=dorsal)
+    assert torch.equal(plain.losses["dorsal"], torch.zeros(4))  # off by default
+    assert torch.allclose(lifted.losses["dorsal"], closeness(lifted), atol=1e-6)
+    assert closeness(plain).sum() > 0 and closeness(lifted).sum() < 0.5 * closeness(plain).sum()
+    with pytest.raises(ValueError, match="w_dorsal"):
+        OptimConfig(w_dorsal=float("nan"))

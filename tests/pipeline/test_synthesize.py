@@ -87,6 +87,18 @@ def test_a_second_round_of_candidates_when_too_few_touch_the_part(pipe, mug_clou
         pipe.synthesize(mug_cloud, "grasp the handle of the mug", 3, top_up="no")
 
 
+def test_the_dorsal_weight_keeps_the_back_of_the_hand_off(pipe, mug_cloud):
+    args = (mug_cloud, "grasp the handle of the mug", 6)
+    plain = pipe.synthesize(*args, seed=3, **FAST)
+    assert np.allclose(pipe.synthesize(*args, seed=3, dorsal_weight=0.0, **FAST).pose, plain.pose)  # 0: off
+    back = pipe.synthesize(*args, seed=3, dorsal_weight=300.0, **FAST)
+    assert not np.allclose(back.pose, plain.pose)
+    assert np.nanmean(back.scores["palmar_share"]) > np.nanmean(plain.scores["palmar_share"])
+    for bad in (-1.0, float("nan"), 1e6, "much", True):
+        with pytest.raises(InputError, match="dorsal_weight"):
+            pipe.synthesize(*args, dorsal_weight=bad)
+
+
 def test_follows_a_rigid_motion_of_the_cloud(pipe, mug_cloud):
     """A translated cloud gives hands translated by the same amount (same seed)."""
     shift = np.array([0.3, -0.2, 0.1])

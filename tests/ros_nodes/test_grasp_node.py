@@ -340,6 +340,7 @@ REFUSED = [  # (name, value, reason pattern)
     ("seed", "seven", r"(?i)type"),
     ("gravity", [0.0, 0.0, 0.0], r"gravity must be a non-zero"),
     ("top_up", "no", r"(?i)type"),
+    ("dorsal_weight", -1.0, r"out of range|must be in"),
     ("gravity", [0.0, -1.0], r"gravity must be a list of 3 numbers"),
     # fine alone, impossible with the default palm offset (0.045 m): the palm past the fingertips
     ("gripper_finger_depth", 0.02, r"palm_offset .* must lie between 0 and finger_depth"),
