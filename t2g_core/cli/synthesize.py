@@ -13,7 +13,7 @@ MESH_SAMPLES = 4096
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}  # metres per unit of an input file
 DORSAL_HELP = ("weight of the optimiser's term keeping the back of the hand and the knuckles off the object "
                "(default 0: off; on val 30 made 81 %% of the grasps touch with the palm and finger pads instead "
-               "of 68 %%, with 27 %% less penetration and 10 %% more simulation displacement)")
+               "of 68 %%, with 27 %% less penetration and 12 %% more simulation displacement)")
 
 
 def add_input_args(p: argparse.ArgumentParser) -> None:
