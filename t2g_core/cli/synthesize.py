@@ -101,10 +101,13 @@ def register(sub) -> None:
 def run_synthesize(args) -> int:
     from t2g_core.gripper import GripperConfig
     from t2g_core.models.diffusion.sampler import check_guidance
+    from t2g_core.pipeline.text2grasp import check_dorsal_weight
     from t2g_core.viz.grasps import export_grasps_glb, render_grasps
 
     if args.guidance is not None:
         check_guidance(args.guidance)  # before the files and the models load
+    if args.dorsal_weight is not None:
+        check_dorsal_weight(args.dorsal_weight)
     gripper = None if args.gripper_max_width is None else GripperConfig(max_width=args.gripper_max_width)
     points = load_input(args)
     gs = load_pipeline(args).synthesize(points, args.prompt, args.num, seed=args.seed, category=args.category,

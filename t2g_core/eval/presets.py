@@ -7,7 +7,7 @@ from t2g_core.domain.name_lists import check_categories
 from t2g_core.errors import InputError, choose
 from t2g_core.eval.rows import ROWS
 from t2g_core.models.diffusion.sampler import check_guidance
-from t2g_core.pipeline.text2grasp import MAX_DORSAL_WEIGHT
+from t2g_core.pipeline.text2grasp import check_dorsal_weight
 
 
 @dataclass(frozen=True)
@@ -59,8 +59,8 @@ class EvalPreset:
                 raise InputError(f"{name} must be positive (or unset), got {value}")
         if self.guidance is not None:
             check_guidance(self.guidance)
-        if self.dorsal_weight is not None and not 0.0 <= self.dorsal_weight <= MAX_DORSAL_WEIGHT:
-            raise InputError(f"dorsal_weight must lie in [0, {MAX_DORSAL_WEIGHT:g}], got {self.dorsal_weight}")
+        if self.dorsal_weight is not None:
+            check_dorsal_weight(self.dorsal_weight)
         if self.categories is not None:
             object.__setattr__(self, "categories", check_categories(self.categories))
         if self.grasps_per_object < 1 or self.input_points < 100 or self.picture_objects < 0:

@@ -59,6 +59,14 @@ MAX_POINT_RADIUS_M = 0.02
 MAX_DORSAL_WEIGHT = 1000.0  # the term's weight past which fingers are pushed off the object (NOTES.md)
 
 
+def check_dorsal_weight(value) -> float:
+    """``value`` as the optimiser's dorsal weight (``OptimConfig.w_dorsal``), or InputError saying why not."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not 0.0 <= float(value) <= MAX_DORSAL_WEIGHT:  # also refuses NaN
+        raise InputError(f"dorsal_weight must be a number from 0 to {MAX_DORSAL_WEIGHT:g}, got {value!r}")
+    return float(value)
+
+
 def preset_optim(preset: SettingsPreset, base: OptimConfig = OptimConfig()) -> OptimConfig:
     """``base`` with the optimiser settings of ``preset``: its budget, stopping rule, closure and
     others weights, and ``OptimConfig``'s default learning rates times its ``opt_lr_scale``."""
@@ -220,10 +228,7 @@ class Text2Grasp:
             optim = replace(optim, mode=opt_mode or optim.mode,
                             iterations=optim.iterations if opt_iterations is None else int(opt_iterations))
         if dorsal_weight is not None:
-            if isinstance(dorsal_weight, bool) or not isinstance(dorsal_weight, (int, float, np.integer, np.floating)) \
-                    or not 0.0 <= float(dorsal_weight) <= MAX_DORSAL_WEIGHT:
-                raise InputError(f"dorsal_weight must be a number from 0 to {MAX_DORSAL_WEIGHT:g}, got {dorsal_weight!r}")
-            optim = replace(optim, w_dorsal=float(dorsal_weight))
+            optim = replace(optim, w_dorsal=check_dorsal_weight(dorsal_weight))
         sampling = (config.diffusion_steps if diffusion_steps is None else diffusion_steps,
                     config.eta if eta is None else eta, config.guidance if guidance is None else guidance)
         if self.generator.kind == "diffusion":

@@ -133,6 +133,8 @@ def test_bad_numbers_and_outputs_are_refused_before_any_work(tmp_path, mug_cloud
     assert "prompt" in capsys.readouterr().err and not (tmp_path / "s").exists()
     assert main(base + ["--guidance", "200", "--out", str(tmp_path / "g")]) == 2
     assert "guidance must be a number from 0 to 100" in capsys.readouterr().err and not (tmp_path / "g").exists()
+    assert main(base + ["--dorsal-weight", "-3", "--out", str(tmp_path / "d")]) == 2
+    assert "dorsal_weight must be a number from 0 to 1000" in capsys.readouterr().err and not (tmp_path / "d").exists()
 
 
 def test_synthesize_takes_a_preset_and_refuses_absent_cuda(tmp_path, mug_cloud, capsys):
