@@ -63,8 +63,8 @@ def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_
     surface points (the rule that labelled the training grasps). Gripper grasps come from the
     hands on those labelled points (``t2g_core.gripper``) and are held or not by
     ``metrics.gripper_hold`` at the object's mass, gravity along -z. palmar_mask (V,) bool: the
-    hand's palmar-side vertices (``pipeline.scoring.palmar_mask``); skin touches within the ground-truth filter's
-    touch distance. skip: metrics of ``SKIPPABLE`` left out (None)."""
+    hand's palmar-side vertices (``pipeline.scoring.palmar_mask``); skin touches within the
+    ground-truth filter's touch distance. skip: metrics of ``SKIPPABLE`` left out (None)."""
     targets = np.asarray(target_parts, dtype=np.int64)
     valid, held = (None, None) if "gripper" in skip else gripper_checks(vertices, joints, targets, obj, cache)
     return PerGrasp(

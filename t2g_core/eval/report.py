@@ -96,8 +96,9 @@ def markdown(result_json: dict) -> str:
         notes.setdefault("diversity per object", f"each object's grasps clustered alone into {OBJECT_CLUSTERS} "
                                                  f"groups (entropy at most ln {OBJECT_CLUSTERS} = 1.61), averaged")
     if any(r.get("entropy_seed_mean") is not None for r in rows.values()):
-        notes.setdefault("entropy over seeds", f"the pooled entropy's mean ± std over k-means seeds 0-{ENTROPY_SEEDS - 1} "
-                                               f"for the same grasps (the entropy column is seed 0's)")
+        notes.setdefault("entropy over seeds", f"the pooled entropy's mean ± std over k-means seeds "
+                                               f"0-{ENTROPY_SEEDS - 1} for the same grasps (the entropy column "
+                                               f"is seed 0's)")
     if notes:
         out += ["Notes:", ""] + [f"- {k}: {v}" for k, v in notes.items()] + [""]
     return "\n".join(out)

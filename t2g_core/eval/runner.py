@@ -261,7 +261,7 @@ def _model_row(pipe, spec: RowSpec, settings: SettingsPreset, objects, cfg: Eval
     are listed, not fatal."""
     per, shown, failed, asked, wanted = [], {}, [], 0, 0
     stages: dict[str, float] = defaultdict(float)
-    palmar = palmar_mask(pipe.hand)
+    palmar = pipe.palmar
     for position, obj in enumerate(objects):
         view = requests.input_view(obj, spec.view, spec.split, seed, cfg.input_points)
         verts, joints, targets, faces = [], [], [], None

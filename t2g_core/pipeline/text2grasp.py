@@ -152,9 +152,10 @@ class Text2Grasp:
         self.vocabulary: dict[str, tuple[str, ...]] = {
             k: tuple(v) for k, v in (self.meta.get("vocabulary") or {}).items()}
         self._skin = VertexSubset(hand, spread_vertex_ids(hand, config.opt_vertices)).to(device)
-        self._palmar = palmar_mask(hand)  # for the scores' palmar share
+        # (V,) bool, the hand's palmar-side vertices (scoring.palmar_mask): the scores' palmar share
+        self.palmar = palmar_mask(hand)
         # the optimised skin's vertices off the palmar side, for the optimiser's dorsal term
-        self._dorsal = torch.as_tensor(~self._palmar[self._skin.ids.cpu().numpy()], device=device)
+        self._dorsal = torch.as_tensor(~self.palmar[self._skin.ids.cpu().numpy()], device=device)
         self._bones = hand.layer.lbs_weights.argmax(1).cpu().numpy()  # the hold check's hand: a hull per bone
         self._meaning = PartMeaning(self._sentence_embeddings)
         self._lock = threading.Lock()
@@ -340,7 +341,7 @@ class Text2Grasp:
             hold_cm = hold_displacement_cm(out.vertices.cpu().numpy(), self._bones, sub, gravity)
             clock.lap("hold")
         scores = score_grasps(out.vertices, self.hand.tip_vertex_ids, fingers, sub, labels, part_names, part, field,
-                              part_probability=part_prob, hold_cm=hold_cm, palmar_mask=self._palmar)
+                              part_probability=part_prob, hold_cm=hold_cm, palmar_mask=self.palmar)
         clock.lap("score")
         return _Candidates(res.pose, res.betas, res.transl, fingers, out.vertices, out.joints, scores)
 
