@@ -49,9 +49,16 @@ def convex_patches(points: np.ndarray, num_patches: int = 32, *, thickness: floa
 def hull_piece(points: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     """The convex hull of points (N, 3) m as (its vertices (K, 3) m, triangles (T, 3) int into them), or
     None when they span no solid (fewer than four, or all in one plane)."""
+    hull = hull_corners(points)
+    return None if hull is None else (points[hull[0]], hull[1])
+
+
+def hull_corners(points: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """The convex hull of points (N, 3) m as (the ids (K,) of its vertices among the points, triangles
+    (T, 3) int into those K), or None when they span no solid (fewer than four, or all in one plane)."""
     try:
         hull = ConvexHull(points)
     except (QhullError, ValueError):
         return None
     used, tris = np.unique(hull.simplices, return_inverse=True)
-    return points[used], tris.reshape(-1, 3).astype(np.int64)
+    return used, tris.reshape(-1, 3).astype(np.int64)

@@ -8,7 +8,9 @@ centroid, and the hand is the convex hull of each bone's skin (the vertices
 each bone moves most), which PyBullet simulates in a third of the time of the
 whole skin as one concave mesh and which ranked the validation split's
 candidates as well (NOTES.md gives the agreement with the metric and what
-ranking by it buys).
+ranking by it buys). One world serves all the candidates of a request: the
+object is made once and put back at rest before each hand, and each bone's
+hull is found once, so a candidate costs little more than its simulation.
 """
 from __future__ import annotations
 
@@ -19,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pybullet
 
-from t2g_core.geometry.cloud_patches import convex_patches, hull_piece
+from t2g_core.geometry.cloud_patches import convex_patches, hull_corners
 from t2g_core.geometry.mesh_io import write_obj
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.metrics.convex_decomposition import ConvexDecomposition
@@ -41,23 +43,36 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
     simulation PyBullet fails counts ``FAILED_SD_CM``."""
     pts = np.asarray(points, dtype=np.float64)
     hands = np.asarray(hand_vertices, dtype=np.float64)
-    bones = [np.flatnonzero(np.asarray(vertex_bones) == b) for b in np.unique(vertex_bones)]  # vertices per bone
     gravity = gravity_vector(gravity_dir)
+    if len(hands) == 0:
+        return np.zeros(0)
     centre = pts.mean(0)
+    # Each bone's hull is found once, on the first hand; the others move its corners. A bone's
+    # vertices move nearly rigidly, and PyBullet takes the hull of a piece's vertices anyway.
+    bone_pieces = _bone_hulls(hands[0], np.asarray(vertex_bones))
+    world: dict[int, int] = {}  # client -> the object's body, made with the world on first use
 
     def displacement_m(client: int, hand: np.ndarray) -> float:
-        reset_world(client, gravity)
-        # Shapes made from vertex lists are never freed by PyBullet (about 1 MB each, even after
-        # resetSimulation); shapes loaded from files are, when its file cache is off.
-        pybullet.setPhysicsEngineParameter(enableFileCaching=0, physicsClientId=client)
+        if client not in world:
+            reset_world(client, gravity)
+            # Shapes made from vertex lists are never freed by PyBullet (about 1 MB each, even after
+            # resetSimulation); shapes loaded from files are, when its file cache is off.
+            pybullet.setPhysicsEngineParameter(enableFileCaching=0, physicsClientId=client)
+            world[client] = add_object(client, parts, OBJECT_MASS_KG, OBJECT_FRICTION, OBJECT_RESTITUTION)
+        held = world[client]  # put back at rest: the reset also zeroes its velocity and wakes it
+        pybullet.resetBasePositionAndOrientation(held, parts.centre_of_mass.tolist(), (0.0, 0.0, 0.0, 1.0),
+                                                 physicsClientId=client)
+        pieces = [(hand[ids], tris) for ids, tris in bone_pieces]
         shape = pybullet.createCollisionShape(
-            pybullet.GEOM_MESH, fileName=str(_pieces_file(_bone_hulls(hand, bones), np.zeros(3), Path(tmp) / "hand.obj")),
+            pybullet.GEOM_MESH, fileName=str(_pieces_file(pieces, np.zeros(3), Path(tmp) / "hand.obj")),
             physicsClientId=client)
         body = pybullet.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=client)
-        pybullet.changeDynamics(body, -1, lateralFriction=HAND_FRICTION, restitution=HAND_RESTITUTION,
-                                physicsClientId=client)
-        held = add_object(client, parts, OBJECT_MASS_KG, OBJECT_FRICTION, OBJECT_RESTITUTION)
-        return measure_fall(client, held, centre, HOLD_STOP_CM / 100.0)
+        try:
+            pybullet.changeDynamics(body, -1, lateralFriction=HAND_FRICTION, restitution=HAND_RESTITUTION,
+                                    physicsClientId=client)
+            return measure_fall(client, held, centre, HOLD_STOP_CM / 100.0)
+        finally:
+            pybullet.removeBody(body, physicsClientId=client)  # its shape goes with the client
 
     with tempfile.TemporaryDirectory(prefix="t2g-hold-") as tmp:
         patches = convex_patches(pts, min(HOLD_PATCHES, len(pts)), seed=seed)
@@ -65,10 +80,17 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
         return simulate_each(hands, displacement_m)
 
 
-def _bone_hulls(vertices: np.ndarray, bones: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
-    """The convex hull (``hull_piece``) of each bone's vertices (``bones``: vertex indices per bone); a
-    bone whose vertices span no solid is left out."""
-    return [piece for piece in (hull_piece(vertices[ids]) for ids in bones) if piece is not None]
+def _bone_hulls(vertices: np.ndarray, vertex_bones: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Per bone of ``vertex_bones`` (V,), the convex hull of its vertices in ``vertices`` (V, 3) m as
+    (vertex ids (K,) into the hand, triangles (T, 3) into those K); a bone whose vertices span no
+    solid is left out."""
+    out = []
+    for bone in np.unique(vertex_bones):
+        ids = np.flatnonzero(vertex_bones == bone)
+        hull = hull_corners(vertices[ids])
+        if hull is not None:
+            out.append((ids[hull[0]], hull[1]))
+    return out
 
 
 def _pieces_file(pieces: list[tuple[np.ndarray, np.ndarray]], origin: np.ndarray, path: Path) -> Path:

@@ -7,7 +7,7 @@ import trimesh
 from scipy.spatial import Delaunay
 
 from t2g_core.errors import InputError
-from t2g_core.geometry.cloud_patches import convex_patches
+from t2g_core.geometry.cloud_patches import convex_patches, hull_corners
 
 
 def _inside_any(pieces, query: np.ndarray) -> np.ndarray:
@@ -49,3 +49,12 @@ def test_deterministic_for_a_seed_and_refuses_bad_input():
         convex_patches(pts[:3], 2)
     with pytest.raises(InputError, match="num_patches"):
         convex_patches(pts, 0)
+
+
+def test_hull_corners_name_the_points_on_the_hull():
+    cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=np.float64) * 0.01
+    pts = np.concatenate([[[0.005, 0.005, 0.005]], cube])  # the centre first: not a corner
+    ids, tris = hull_corners(pts)
+    assert sorted(ids.tolist()) == list(range(1, 9))
+    assert trimesh.Trimesh(pts[ids], tris, process=False).area == pytest.approx(6e-4)  # the six 1 cm faces
+    assert hull_corners(np.c_[cube[:, :2], np.zeros(8)]) is None  # one plane: no solid

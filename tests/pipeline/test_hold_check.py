@@ -31,6 +31,20 @@ def test_an_object_resting_on_the_hand_stays_and_one_without_support_falls(box_c
     assert sideways > HOLD_STOP_CM  # gravity along +x: the tray below does not hold it
 
 
+def test_each_candidate_starts_from_the_object_at_rest(box_cloud):
+    """One world serves every candidate: a hand that holds nothing after many that held the object
+    (longer than PyBullet needs to put a resting body to sleep) still sees it fall, and a grasp scores
+    the same wherever it comes in the list."""
+    tray = _tray(-0.0215)
+    bones = (tray[:, 0] > 0).astype(np.int64)
+    away = tray + [0.0, 0.0, -0.2]
+    moved = hold_displacement_cm(np.stack([tray] * 80 + [away, tray]), bones, box_cloud)
+    assert moved[-2] > HOLD_STOP_CM
+    np.testing.assert_allclose(moved[:80], moved[0], atol=1e-6)
+    np.testing.assert_allclose(moved[-1], moved[0], atol=1e-6)
+    assert hold_displacement_cm(np.zeros((0, len(tray), 3)), bones, box_cloud).shape == (0,)
+
+
 def test_bad_gravity_is_refused(box_cloud):
     tray = _tray(-0.0215)
     with pytest.raises(InputError, match="gravity"):
