@@ -9,8 +9,9 @@ each bone moves most), which PyBullet simulates in a third of the time of the
 whole skin as one concave mesh and which ranked the validation split's
 candidates as well (NOTES.md gives the agreement with the metric and what
 ranking by it buys). One world serves all the candidates of a request: the
-object is made once and put back at rest before each hand, and each bone's
-hull is found once, so a candidate costs little more than its simulation.
+object is made once and put back at rest before each hand, and the pipeline
+finds each bone's hull once, on the hand's rest pose, so a candidate costs
+little more than its simulation.
 """
 from __future__ import annotations
 
@@ -35,21 +36,25 @@ HOLD_LIMIT_CM = 2.0  # a grasp holds when the object moves at most this far (the
 
 
 def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, points: np.ndarray,
-                         gravity_dir: Sequence[float] = (0.0, 0.0, -1.0), *, seed: int = 0) -> np.ndarray:
+                         gravity_dir: Sequence[float] = (0.0, 0.0, -1.0), *, seed: int = 0,
+                         reference: np.ndarray | None = None) -> np.ndarray:
     """(G,) cm: how far the object of the cloud ``points`` (N, 3) m moves in the simulation test,
     held by each hand (vertices (G, V, 3) m, in the cloud's frame; ``vertex_bones`` (V,) the bone
     of each vertex, e.g. its largest skinning weight's), gravity along ``gravity_dir`` in that frame.
-    A fall stops the simulation at ``HOLD_STOP_CM`` (the value is then a little above it); a
-    simulation PyBullet fails counts ``FAILED_SD_CM``."""
+    ``reference`` (V, 3) m: a pose of the same hand (e.g. its rest pose) whose bone hulls name the
+    corners of every hand's pieces, found once instead of per hand (a bone's skin moves nearly
+    rigidly, and PyBullet takes the hull of a piece's corners anyway); None: each hand's own hulls.
+    Either way a hand's figure does not depend on the others in the batch. A fall stops the
+    simulation at ``HOLD_STOP_CM`` (the value is then a little above it); a simulation PyBullet
+    fails counts ``FAILED_SD_CM``."""
     pts = np.asarray(points, dtype=np.float64)
     hands = np.asarray(hand_vertices, dtype=np.float64)
     gravity = gravity_vector(gravity_dir)
     if len(hands) == 0:
         return np.zeros(0)
     centre = pts.mean(0)
-    # Each bone's hull is found once, on the first hand; the others move its corners. A bone's
-    # vertices move nearly rigidly, and PyBullet takes the hull of a piece's vertices anyway.
-    bone_pieces = _bone_hulls(hands[0], np.asarray(vertex_bones))
+    bones = np.asarray(vertex_bones)
+    shared = None if reference is None else _bone_hulls(np.asarray(reference, dtype=np.float64), bones)
     world: dict[int, int] = {}  # client -> the object's body, made with the world on first use
 
     def displacement_m(client: int, hand: np.ndarray) -> float:
@@ -62,7 +67,7 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
         held = world[client]  # put back at rest: the reset also zeroes its velocity and wakes it
         pybullet.resetBasePositionAndOrientation(held, parts.centre_of_mass.tolist(), (0.0, 0.0, 0.0, 1.0),
                                                  physicsClientId=client)
-        pieces = [(hand[ids], tris) for ids, tris in bone_pieces]
+        pieces = [(hand[ids], tris) for ids, tris in (_bone_hulls(hand, bones) if shared is None else shared)]
         shape = pybullet.createCollisionShape(
             pybullet.GEOM_MESH, fileName=str(_pieces_file(pieces, np.zeros(3), Path(tmp) / "hand.obj")),
             physicsClientId=client)

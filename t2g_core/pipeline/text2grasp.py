@@ -156,7 +156,9 @@ class Text2Grasp:
         self.palmar = palmar_mask(hand)
         # the optimised skin's vertices off the palmar side, for the optimiser's dorsal term
         self._dorsal = torch.as_tensor(~self.palmar[self._skin.ids.cpu().numpy()], device=device)
-        self._bones = hand.layer.lbs_weights.argmax(1).cpu().numpy()  # the hold check's hand: a hull per bone
+        # the hold check's hand: a hull per bone, its corners named on the rest pose
+        self._bones = hand.layer.lbs_weights.argmax(1).cpu().numpy()
+        self._rest = hand.layer.v_template.detach().cpu().numpy()
         self._meaning = PartMeaning(self._sentence_embeddings)
         self._lock = threading.Lock()
         # torch's thread count is per thread (OpenMP): the side thread sets its own once, or its
@@ -338,7 +340,8 @@ class Text2Grasp:
         fingers = g["fingers"].cpu().numpy().astype(np.int8)
         hold_cm = None
         if gravity is not None:
-            hold_cm = hold_displacement_cm(out.vertices.cpu().numpy(), self._bones, sub, gravity)
+            hold_cm = hold_displacement_cm(out.vertices.cpu().numpy(), self._bones, sub, gravity,
+                                           reference=self._rest)
             clock.lap("hold")
         scores = score_grasps(out.vertices, self.hand.tip_vertex_ids, fingers, sub, labels, part_names, part, field,
                               part_probability=part_prob, hold_cm=hold_cm, palmar_mask=self.palmar)

@@ -45,6 +45,20 @@ def test_each_candidate_starts_from_the_object_at_rest(box_cloud):
     assert hold_displacement_cm(np.zeros((0, len(tray), 3)), bones, box_cloud).shape == (0,)
 
 
+def test_a_hand_scores_the_same_in_any_batch(box_cloud):
+    """Neither the order of the hands nor the rest pose naming the hulls' corners ties one hand's
+    figure to the others'."""
+    tray = _tray(-0.0215)
+    bones = (tray[:, 0] > 0).astype(np.int64)
+    rng = np.random.default_rng(0)
+    hands = tray + rng.normal(0.0, 0.002, (6, *tray.shape)) + rng.uniform(-0.01, 0.01, (6, 1, 3))
+    for reference in (None, tray):
+        moved = hold_displacement_cm(hands, bones, box_cloud, reference=reference)
+        np.testing.assert_array_equal(hold_displacement_cm(hands[::-1], bones, box_cloud, reference=reference)[::-1],
+                                      moved)
+        np.testing.assert_array_equal(hold_displacement_cm(hands[3:], bones, box_cloud, reference=reference), moved[3:])
+
+
 def test_bad_gravity_is_refused(box_cloud):
     tray = _tray(-0.0215)
     with pytest.raises(InputError, match="gravity"):
