@@ -33,6 +33,9 @@ from t2g_core.metrics.simulation import (HAND_FRICTION, HAND_RESTITUTION, OBJECT
 HOLD_PATCHES = 32  # chosen on val: 16 and 64 patches ranked the candidates no better
 HOLD_STOP_CM = 3.0  # an object that moved this far has fallen: how much further does not matter
 HOLD_LIMIT_CM = 2.0  # a grasp holds when the object moves at most this far (the ground truth's limit)
+# Hands simulated in one world before it is made again: PyBullet frees a removed hand's shape (about
+# 84 kB) only when its world is reset, so a request of a thousand candidates would hold 86 MB.
+HANDS_PER_WORLD = 64
 
 
 def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, points: np.ndarray,
@@ -55,16 +58,18 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
     centre = pts.mean(0)
     bones = np.asarray(vertex_bones)
     shared = None if reference is None else _bone_hulls(np.asarray(reference, dtype=np.float64), bones)
-    world: dict[int, int] = {}  # client -> the object's body, made with the world on first use
+    world = {"object": -1, "hands": HANDS_PER_WORLD}  # the object's body, hands simulated with it
 
     def displacement_m(client: int, hand: np.ndarray) -> float:
-        if client not in world:
+        if world["hands"] == HANDS_PER_WORLD:
             reset_world(client, gravity)
             # Shapes made from vertex lists are never freed by PyBullet (about 1 MB each, even after
             # resetSimulation); shapes loaded from files are, when its file cache is off.
             pybullet.setPhysicsEngineParameter(enableFileCaching=0, physicsClientId=client)
-            world[client] = add_object(client, parts, OBJECT_MASS_KG, OBJECT_FRICTION, OBJECT_RESTITUTION)
-        held = world[client]  # put back at rest: the reset also zeroes its velocity and wakes it
+            world.update(object=add_object(client, parts, OBJECT_MASS_KG, OBJECT_FRICTION, OBJECT_RESTITUTION),
+                         hands=0)
+        world["hands"] += 1
+        held = world["object"]  # put back at rest: the reset also zeroes its velocity and wakes it
         pybullet.resetBasePositionAndOrientation(held, parts.centre_of_mass.tolist(), (0.0, 0.0, 0.0, 1.0),
                                                  physicsClientId=client)
         pieces = [(hand[ids], tris) for ids, tris in (_bone_hulls(hand, bones) if shared is None else shared)]
@@ -77,7 +82,7 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
                                     physicsClientId=client)
             return measure_fall(client, held, centre, HOLD_STOP_CM / 100.0)
         finally:
-            pybullet.removeBody(body, physicsClientId=client)  # its shape goes with the client
+            pybullet.removeBody(body, physicsClientId=client)  # its shape goes with the world
 
     with tempfile.TemporaryDirectory(prefix="t2g-hold-") as tmp:
         patches = convex_patches(pts, min(HOLD_PATCHES, len(pts)), seed=seed)
