@@ -216,7 +216,7 @@ GRASP_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("candidates_per_grasp", _R.candidates_per_grasp, "grasps optimised per grasp published; the best "
               "are kept (0: the preset's; 1: fastest)", bounds=(0, 8)),
     ParamSpec("hold_check", _R.hold_check, "simulate each candidate holding the object against gravity and "
-              "publish the ones that hold first (about 50 ms per candidate)"),
+              "publish the ones that hold first (about 20 ms per candidate)"),
     ParamSpec("gravity", _R.gravity, "direction of gravity in the cloud's frame, for hold_check (any length; "
               "a camera optical frame held level: [0.0, 1.0, 0.0])", check=_gravity),
     ParamSpec("top_up", _R.top_up, "a second round of candidates when too few of the first touch the named part "

@@ -83,7 +83,7 @@ def register(sub) -> None:
     p.add_argument("--gripper-max-width", type=float, default=None, metavar="M",
                    help="the gripper's widest opening in metres (default: the Franka-Hand-like 0.08)")
     p.add_argument("--hold-check", action="store_true",
-                   help="simulate each candidate holding the object against gravity (about 50 ms each) and rank "
+                   help="simulate each candidate holding the object against gravity (about 20 ms each) and rank "
                    "the ones that hold first; the result's scores get hold_cm")
     p.add_argument("--gravity", type=float, nargs=3, default=None, metavar=("X", "Y", "Z"),
                    help="direction of gravity in the input's frame, for --hold-check (default: the pipeline "

@@ -114,7 +114,7 @@ class PipelineConfig:
     # A parallel-jaw gripper grasp per hand grasp (GraspSet.gripper; t2g_core.gripper); None: none.
     gripper: GripperConfig | None = GripperConfig()
     # Simulate every candidate against the cloud (pipeline.hold_check) and rank the ones that hold
-    # the object first (scores' hold_cm); gravity along ``gravity`` in the cloud's frame. About 50 ms
+    # the object first (scores' hold_cm); gravity along ``gravity`` in the cloud's frame. About 20 ms
     # per candidate on one core, so off by default.
     hold_check: bool = False
     gravity: tuple[float, float, float] = (0.0, 0.0, -1.0)
