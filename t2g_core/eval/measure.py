@@ -7,6 +7,7 @@ import numpy as np
 
 from t2g_core import metrics
 from t2g_core.data.grasps.filters import TOUCH_M, palmar_share
+from t2g_core.eval.in_child import call_in_child
 from t2g_core.eval.objects import EvalObject
 from t2g_core.gripper import gripper_grasps
 from t2g_core.optim import build_object_field
@@ -70,7 +71,7 @@ def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_
     return PerGrasp(
         pd_cm=metrics.penetration_depth_cm(vertices, obj.mesh, cache=cache),
         siv_cm3=metrics.solid_intersection_volume_cm3(vertices, faces, obj.mesh, cache=cache),
-        sd_cm=None if "sd" in skip else metrics.simulation_displacement_cm(vertices, faces, obj.mesh, cache=cache),
+        sd_cm=None if "sd" in skip else simulation_displacement(vertices, faces, obj, cache),
         pred_parts=metrics.contact_part_labels(vertices, faces, obj.mesh, obj.points, obj.labels),
         target_parts=targets,
         in_contact=metrics.grasp_in_contact(vertices, obj.mesh, cache=cache),
@@ -81,6 +82,19 @@ def measure(vertices: np.ndarray, faces: np.ndarray, joints: np.ndarray, target_
         object_ids=np.full(len(targets), obj.obj_id, dtype=object),
         part_keys=np.array([f"{obj.category}/{obj.part_names[int(t)]}" for t in targets], dtype=object),
     )
+
+
+def simulation_displacement(vertices: np.ndarray, faces: np.ndarray, obj: EvalObject,
+                            cache: metrics.ObjectCache) -> np.ndarray:
+    """(G,) cm: the SD metric (``metrics.simulation_displacement_cm``) of G hands (vertices (G, V, 3) m,
+    canonical frame) on ``obj``, computed in a forked child (``eval.in_child``): the same numbers,
+    without PyBullet's memory for each simulated hand staying in this process. The object's convex
+    decomposition is made here first, so ``cache`` keeps it for the next call."""
+    try:
+        cache.convex_parts(obj.mesh)
+    except RuntimeError:
+        pass  # VHACD failed: the metric, in the child, warns and counts every grasp as fallen
+    return call_in_child(metrics.simulation_displacement_cm, vertices, faces, obj.mesh, cache=cache)
 
 
 def gripper_checks(vertices: np.ndarray, joints: np.ndarray, target_parts: np.ndarray, obj: EvalObject,
