@@ -15,6 +15,7 @@ little more than its simulation.
 """
 from __future__ import annotations
 
+import math
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -22,6 +23,7 @@ from pathlib import Path
 import numpy as np
 import pybullet
 
+from t2g_core.errors import InputError
 from t2g_core.geometry.cloud_patches import convex_patches, hull_corners
 from t2g_core.geometry.mesh_io import write_obj
 from t2g_core.geometry.part_mesh import PartMesh
@@ -49,15 +51,24 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
     rigidly, and PyBullet takes the hull of a piece's corners anyway); None: each hand's own hulls.
     Either way a hand's figure does not depend on the others in the batch. A fall stops the
     simulation at ``HOLD_STOP_CM`` (the value is then a little above it); a simulation PyBullet
-    fails counts ``FAILED_SD_CM``."""
+    fails or that diverges counts ``FAILED_SD_CM`` (and the next hand gets a new world), and so
+    does a hand none of whose bones spans a solid. InputError for a reference of another shape."""
     pts = np.asarray(points, dtype=np.float64)
     hands = np.asarray(hand_vertices, dtype=np.float64)
     gravity = gravity_vector(gravity_dir)
+    bones = np.asarray(vertex_bones)
+    shared = None
+    if reference is not None:
+        ref = np.asarray(reference, dtype=np.float64)
+        if ref.shape != (len(bones), 3):
+            raise InputError(f"reference must be one (x, y, z) per hand vertex, shape ({len(bones)}, 3); "
+                             f"got {ref.shape}")
+        shared = _bone_hulls(ref, bones)
+        if not shared:
+            raise InputError("reference spans no solid for any bone: give the hand's rest pose, or None")
     if len(hands) == 0:
         return np.zeros(0)
     centre = pts.mean(0)
-    bones = np.asarray(vertex_bones)
-    shared = None if reference is None else _bone_hulls(np.asarray(reference, dtype=np.float64), bones)
     world = {"object": -1, "hands": HANDS_PER_WORLD}  # the object's body, hands simulated with it
 
     def displacement_m(client: int, hand: np.ndarray) -> float:
@@ -69,10 +80,21 @@ def hold_displacement_cm(hand_vertices: np.ndarray, vertex_bones: np.ndarray, po
             world.update(object=add_object(client, parts, OBJECT_MASS_KG, OBJECT_FRICTION, OBJECT_RESTITUTION),
                          hands=0)
         world["hands"] += 1
-        held = world["object"]  # put back at rest: the reset also zeroes its velocity and wakes it
+        moved = math.nan
+        try:
+            moved = fall_m(client, world["object"], hand, _bone_hulls(hand, bones) if shared is None else shared)
+        finally:
+            if not math.isfinite(moved):  # a failed or diverged simulation may leave its world broken
+                world["hands"] = HANDS_PER_WORLD
+        return moved
+
+    def fall_m(client: int, held: int, hand: np.ndarray, bone_pieces: list) -> float:
+        """How far (m) the object ``held`` falls from rest held by ``hand``; NaN without a solid bone."""
+        if not bone_pieces:
+            return math.nan  # counted as a failed simulation
         pybullet.resetBasePositionAndOrientation(held, parts.centre_of_mass.tolist(), (0.0, 0.0, 0.0, 1.0),
-                                                 physicsClientId=client)
-        pieces = [(hand[ids], tris) for ids, tris in (_bone_hulls(hand, bones) if shared is None else shared)]
+                                                 physicsClientId=client)  # at rest: the reset zeroes velocity
+        pieces = [(hand[ids], tris) for ids, tris in bone_pieces]
         shape = pybullet.createCollisionShape(
             pybullet.GEOM_MESH, fileName=str(_pieces_file(pieces, np.zeros(3), Path(tmp) / "hand.obj")),
             physicsClientId=client)

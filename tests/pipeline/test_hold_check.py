@@ -2,10 +2,13 @@
 from __future__ import annotations
 
 import numpy as np
+import pybullet
 import pytest
 import trimesh
 
 from t2g_core.errors import InputError
+from t2g_core.metrics.simulation import FAILED_SD_CM
+from t2g_core.pipeline import hold_check
 from t2g_core.pipeline.hold_check import HOLD_STOP_CM, hold_displacement_cm
 from t2g_core.pipeline.scoring import rank_key
 
@@ -32,9 +35,9 @@ def test_an_object_resting_on_the_hand_stays_and_one_without_support_falls(box_c
 
 
 def test_each_candidate_starts_from_the_object_at_rest(box_cloud):
-    """One world serves every candidate: a hand that holds nothing after many that held the object
-    (longer than PyBullet needs to put a resting body to sleep) still sees it fall, and a grasp scores
-    the same wherever it comes in the list."""
+    """One world serves many candidates (made again every HANDS_PER_WORLD): the object is put back
+    where it started before each hand, so a hand that holds nothing after many that held it sees it
+    fall, and a grasp scores the same wherever it comes in the list."""
     tray = _tray(-0.0215)
     bones = (tray[:, 0] > 0).astype(np.int64)
     away = tray + [0.0, 0.0, -0.2]
@@ -57,6 +60,40 @@ def test_a_hand_scores_the_same_in_any_batch(box_cloud):
         np.testing.assert_array_equal(hold_displacement_cm(hands[::-1], bones, box_cloud, reference=reference)[::-1],
                                       moved)
         np.testing.assert_array_equal(hold_displacement_cm(hands[3:], bones, box_cloud, reference=reference), moved[3:])
+
+
+def test_a_diverged_simulation_leaves_the_next_hands_a_sound_world(box_cloud, monkeypatch):
+    tray = _tray(-0.0215)
+    bones = (tray[:, 0] > 0).astype(np.int64)
+    hands = np.stack([tray, tray + [0.0, 0.0, -0.2], tray, tray])
+    alone = hold_displacement_cm(hands, bones, box_cloud)
+    real, calls = hold_check.measure_fall, []
+
+    def diverging(client, body, start, stop_above_m):
+        calls.append(body)
+        if len(calls) == 2:  # the second hand's simulation blows up and leaves NaN in the world
+            pybullet.resetBaseVelocity(body, [float("nan")] * 3, [float("nan")] * 3, physicsClientId=client)
+            for _ in range(5):
+                pybullet.stepSimulation(physicsClientId=client)
+            return float("nan")
+        return real(client, body, start, stop_above_m)
+
+    monkeypatch.setattr(hold_check, "measure_fall", diverging)
+    moved = hold_displacement_cm(hands, bones, box_cloud)
+    assert moved[1] == FAILED_SD_CM
+    np.testing.assert_array_equal(moved[[0, 2, 3]], alone[[0, 2, 3]])
+
+
+def test_a_reference_of_another_shape_is_refused(box_cloud):
+    tray = _tray(-0.0215)
+    bones = (tray[:, 0] > 0).astype(np.int64)
+    with pytest.raises(InputError, match="reference must be"):
+        hold_displacement_cm(tray[None], bones, box_cloud, reference=tray[:-1])
+    with pytest.raises(InputError, match="no solid"):
+        hold_displacement_cm(tray[None], bones, box_cloud, reference=np.zeros_like(tray))
+    flat = tray.copy()
+    flat[:, 2] = 0.0
+    assert hold_displacement_cm(flat[None], bones, box_cloud)[0] == FAILED_SD_CM  # no bone spans a solid
 
 
 def test_bad_gravity_is_refused(box_cloud):
