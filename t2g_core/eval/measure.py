@@ -92,8 +92,8 @@ def simulation_displacement(vertices: np.ndarray, faces: np.ndarray, obj: EvalOb
     decomposition is made here first, so ``cache`` keeps it for the next call."""
     try:
         cache.convex_parts(obj.mesh)
-    except RuntimeError:
-        pass  # VHACD failed: the metric, in the child, warns and counts every grasp as fallen
+    except RuntimeError:  # VHACD failed: the metric warns here and counts every grasp as fallen
+        return metrics.simulation_displacement_cm(vertices, faces, obj.mesh, cache=cache)
     return call_in_child(metrics.simulation_displacement_cm, vertices, faces, obj.mesh, cache=cache)
 
 

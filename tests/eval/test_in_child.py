@@ -2,11 +2,13 @@
 from __future__ import annotations
 
 import os
+import time
 
 import numpy as np
 import pytest
 import trimesh
 
+from t2g_core.eval import in_child
 from t2g_core.eval.in_child import call_in_child
 from t2g_core.geometry.part_mesh import PartMesh
 from t2g_core.metrics import ObjectCache, simulation_displacement_cm
@@ -28,6 +30,20 @@ def test_errors_and_deaths_in_the_child_reach_the_parent():
         call_in_child(bad)
     with pytest.raises(RuntimeError, match="without an answer"):
         call_in_child(os._exit, 3)
+
+
+def test_scalars_keep_their_shape_and_a_stuck_child_is_replaced_by_the_parent(monkeypatch):
+    assert call_in_child(lambda: 2.5).shape == ()
+    parent = os.getpid()
+
+    def stuck_in_child():
+        if os.getpid() != parent:
+            time.sleep(30)  # as a child would, waiting on a lock held at the fork
+        return np.arange(3.0)
+
+    monkeypatch.setattr(in_child, "CHILD_TIMEOUT_S", 0.5)
+    with pytest.warns(RuntimeWarning, match="computed here instead"):
+        np.testing.assert_array_equal(call_in_child(stuck_in_child), [0.0, 1.0, 2.0])
 
 
 def test_simulation_displacement_in_a_child_equals_the_metric_here():
