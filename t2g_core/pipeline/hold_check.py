@@ -36,7 +36,7 @@ HOLD_PATCHES = 32  # chosen on val: 16 and 64 patches ranked the candidates no b
 HOLD_STOP_CM = 3.0  # an object that moved this far has fallen: how much further does not matter
 HOLD_LIMIT_CM = 2.0  # a grasp holds when the object moves at most this far (the ground truth's limit)
 # Hands simulated in one world before it is made again: PyBullet frees a removed hand's shape (about
-# 84 kB) only when its world is reset, so a request of a thousand candidates would hold 86 MB.
+# 0.2 MB) only when its world is reset, so a request of a thousand candidates would hold 200 MB.
 HANDS_PER_WORLD = 64
 
 
