@@ -30,10 +30,11 @@ CHILD_TIMEOUT_S = 1800.0  # far above any one request's simulation (seconds), so
 
 def call_in_child(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> np.ndarray:
     """``fn(*args, **kwargs)`` as a float64 array (of the shape numpy reads it as), computed in a
-    forked child process; where the platform cannot fork, or the child is stuck, in this one.
+    forked child process; in this one where the platform cannot fork, where this process is itself
+    a daemon (which may not have children), or when the child is stuck.
     Raises RuntimeError with the child's traceback when ``fn`` fails there, or when the child dies
     without an answer (killed, out of memory)."""
-    if "fork" not in multiprocessing.get_all_start_methods():
+    if "fork" not in multiprocessing.get_all_start_methods() or multiprocessing.current_process().daemon:
         return np.array(fn(*args, **kwargs), dtype=np.float64)
     name = getattr(fn, "__name__", repr(fn))
     ctx = multiprocessing.get_context("fork")

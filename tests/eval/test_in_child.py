@@ -46,6 +46,16 @@ def test_scalars_keep_their_shape_and_a_stuck_child_is_replaced_by_the_parent(mo
         np.testing.assert_array_equal(call_in_child(stuck_in_child), [0.0, 1.0, 2.0])
 
 
+def test_a_daemon_process_computes_in_itself():
+    parent = os.getpid()
+
+    def pid_in_daemon() -> float:
+        return call_in_child(os.getpid)  # a daemon may not start children: computed in the daemon itself
+
+    out = call_in_child(pid_in_daemon)  # call_in_child's own child is a daemon
+    assert out != parent
+
+
 def test_simulation_displacement_in_a_child_equals_the_metric_here():
     box = trimesh.creation.box((0.06, 0.06, 0.04))
     obj = PartMesh(np.asarray(box.vertices), np.asarray(box.faces), np.zeros(len(box.faces), np.int64), ("body",))
