@@ -92,6 +92,9 @@ def register(sub) -> None:
                    help="no second round of candidates when too few of the first touch the named part (faster "
                    "on small parts, fewer grasps on them)")
     p.add_argument("--dorsal-weight", type=float, default=None, metavar="W", help=DORSAL_HELP)
+    p.add_argument("--candidates-per-grasp", type=int, default=None, metavar="N",
+                   help="grasps optimised and scored per grasp returned, the best kept (1-8; default: the "
+                   "settings preset's, 2); 4 with --hold-check holds best")
     p.set_defaults(func=run_synthesize)
     s = sub.add_parser("segment", help="the part a prompt names, as a per-point mask (TextSegNet)")
     add_input_args(s)
@@ -101,19 +104,22 @@ def register(sub) -> None:
 def run_synthesize(args) -> int:
     from t2g_core.gripper import GripperConfig
     from t2g_core.models.diffusion.sampler import check_guidance
-    from t2g_core.pipeline.text2grasp import check_dorsal_weight
+    from t2g_core.pipeline.text2grasp import check_candidates_per_grasp, check_dorsal_weight
     from t2g_core.viz.grasps import export_grasps_glb, render_grasps
 
     if args.guidance is not None:
         check_guidance(args.guidance)  # before the files and the models load
     if args.dorsal_weight is not None:
         check_dorsal_weight(args.dorsal_weight)
+    if args.candidates_per_grasp is not None:
+        check_candidates_per_grasp(args.candidates_per_grasp)
     gripper = None if args.gripper_max_width is None else GripperConfig(max_width=args.gripper_max_width)
     points = load_input(args)
     gs = load_pipeline(args).synthesize(points, args.prompt, args.num, seed=args.seed, category=args.category,
                                           guidance=args.guidance, gripper=gripper, hold_check=args.hold_check,
                                           gravity=args.gravity, top_up=args.top_up,
-                                          dorsal_weight=args.dorsal_weight)
+                                          dorsal_weight=args.dorsal_weight,
+                                          candidates_per_grasp=args.candidates_per_grasp)
     out = Path(args.out)
     png = render_grasps(gs, out / "grasps.png", top=args.top, gripper=args.gripper)
     glb = export_grasps_glb(gs, out / "grasps.glb", top=args.top, gripper=args.gripper)

@@ -57,6 +57,7 @@ from t2g_core.text.prompt_parse import parse_prompt
 
 MAX_POINT_RADIUS_M = 0.02
 MAX_DORSAL_WEIGHT = 1000.0  # the term's weight past which fingers are pushed off the object (NOTES.md)
+MAX_CANDIDATES_PER_GRASP = 8
 
 
 def check_dorsal_weight(value) -> float:
@@ -65,6 +66,15 @@ def check_dorsal_weight(value) -> float:
             or not 0.0 <= float(value) <= MAX_DORSAL_WEIGHT:  # also refuses NaN
         raise InputError(f"dorsal_weight must be a number from 0 to {MAX_DORSAL_WEIGHT:g}, got {value!r}")
     return float(value)
+
+
+def check_candidates_per_grasp(value) -> int:
+    """``value`` as a number of candidates per grasp returned, or InputError saying why not."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \
+            or not 1 <= int(value) <= MAX_CANDIDATES_PER_GRASP:
+        raise InputError(f"candidates_per_grasp must be an integer from 1 to {MAX_CANDIDATES_PER_GRASP}, "
+                         f"got {value!r}")
+    return int(value)
 
 
 def preset_optim(preset: SettingsPreset, base: OptimConfig = OptimConfig()) -> OptimConfig:
@@ -220,9 +230,8 @@ class Text2Grasp:
             raise InputError(f"num_grasps must be an integer from 1 to 1024, got {num_grasps!r}")
         seed = check_seed(seed)
         config = self.config if preset is None else self.config.for_preset(preset)
-        candidates = config.candidates_per_grasp if candidates_per_grasp is None else candidates_per_grasp
-        if not isinstance(candidates, (int, np.integer)) or not 1 <= int(candidates) <= 8:
-            raise InputError(f"candidates_per_grasp must be an integer from 1 to 8, got {candidates!r}")
+        candidates = check_candidates_per_grasp(config.candidates_per_grasp if candidates_per_grasp is None
+                                                else candidates_per_grasp)
         optim = config.optim
         if opt_mode is not None or opt_iterations is not None:
             if opt_iterations is not None and (isinstance(opt_iterations, bool) or not isinstance(

@@ -135,6 +135,9 @@ def test_bad_numbers_and_outputs_are_refused_before_any_work(tmp_path, mug_cloud
     assert "guidance must be a number from 0 to 100" in capsys.readouterr().err and not (tmp_path / "g").exists()
     assert main(base + ["--dorsal-weight", "-3", "--out", str(tmp_path / "d")]) == 2
     assert "dorsal_weight must be a number from 0 to 1000" in capsys.readouterr().err and not (tmp_path / "d").exists()
+    assert main(base + ["--candidates-per-grasp", "9", "--out", str(tmp_path / "k")]) == 2
+    assert "candidates_per_grasp must be an integer from 1 to 8" in capsys.readouterr().err
+    assert not (tmp_path / "k").exists()
 
 
 def test_synthesize_takes_a_preset_and_refuses_absent_cuda(tmp_path, mug_cloud, capsys):
