@@ -26,7 +26,7 @@ from msg_adapters.grasp_markers import COLOR_BY
 from msg_adapters.grasp_request import RequestOptions
 from t2g_core.errors import InputError
 from t2g_core.metrics.simulation import gravity_vector
-from t2g_core.pipeline.text2grasp import MAX_DORSAL_WEIGHT
+from t2g_core.pipeline.text2grasp import MAX_CANDIDATES_PER_GRASP, MAX_DORSAL_WEIGHT
 from t2g_ros.qos import CLOUD
 
 Value = Union[bool, int, float, str, tuple[float, ...]]
@@ -214,7 +214,7 @@ GRASP_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("opt_iterations", _R.opt_iterations, "contact optimisation iterations (-1: the preset's; 0: none)",
               bounds=(-1, 1000)),
     ParamSpec("candidates_per_grasp", _R.candidates_per_grasp, "grasps optimised per grasp published; the best "
-              "are kept (0: the preset's; 1: fastest)", bounds=(0, 8)),
+              "are kept (0: the preset's; 1: fastest)", bounds=(0, MAX_CANDIDATES_PER_GRASP)),
     ParamSpec("hold_check", _R.hold_check, "simulate each candidate holding the object against gravity and "
               "publish the ones that hold first (about 20 ms per candidate)"),
     ParamSpec("gravity", _R.gravity, "direction of gravity in the cloud's frame, for hold_check (any length; "

@@ -34,8 +34,11 @@ def call_in_child(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> np.ndarr
     a daemon (which may not have children), or when the child is stuck.
     Raises RuntimeError with the child's traceback when ``fn`` fails there, or when the child dies
     without an answer (killed, out of memory)."""
-    if "fork" not in multiprocessing.get_all_start_methods() or multiprocessing.current_process().daemon:
+    def here() -> np.ndarray:
         return np.array(fn(*args, **kwargs), dtype=np.float64)
+
+    if "fork" not in multiprocessing.get_all_start_methods() or multiprocessing.current_process().daemon:
+        return here()
     name = getattr(fn, "__name__", repr(fn))
     ctx = multiprocessing.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
@@ -47,7 +50,7 @@ def call_in_child(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> np.ndarr
             child.kill()
             warnings.warn(f"the child process computing {name} gave no answer in {CHILD_TIMEOUT_S:.0f} s; "
                           "computed here instead", RuntimeWarning, stacklevel=2)
-            return np.array(fn(*args, **kwargs), dtype=np.float64)
+            return here()
         header = json.loads(recv.recv_bytes())
         if "error" in header:
             raise RuntimeError(f"{name} failed in its child process:\n{header['error']}")
